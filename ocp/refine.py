@@ -6,9 +6,11 @@ unsaturated one is free; the phase durations are decision variables (summing to 
 so switching times are no longer tied to the mesh. Each phase is meshed uniformly with
 piecewise-constant controls, and solved to Ipopt tol 1e-12: the cost is flat (second order)
 in the switching times, so the default tolerance leaves them undetermined at the 1e-4 level.
+A trapezoidal first solve is refined with Hermite-Simpson: with a second-order scheme the
+discretisation error, not the cost, decides where a flat junction lands.
 Measured: bang-bang and constant singular arcs exact (1e-9); catalyst mixing t1, t2 to 5e-6
-between meshes and of the published values; Goddard's t1 stays ill-conditioned (the refined
-solve trades it against the singular phase's discretisation error, cost within 1e-7).
+between meshes and of the published values; Goddard t1 = 0.0235097, t2 = 0.0726724 (published
+0.02351, 0.07268), 400 and 800 intervals agreeing to 1e-7.
 """
 from __future__ import annotations
 
@@ -18,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .collocation import scheme
 from .dae import project_onto_invariants
 from .solve import Compiled, Result, solve_nlp
 from .transcription import transcribe
@@ -73,7 +76,11 @@ def refine_structure(result: Result, intervals: int | None = None,
     total = intervals or nlp0.N
     counts = [max(4, int(round(total * (p["end"] - p["start"]) / (tf - t0)))) for p in phases]
     start = time.perf_counter()
-    nlp = transcribe(nlp0.dae, nlp0.scheme, 0, "piecewise-constant",
+    # the cost is flat in a switching time, so the phase meshes' discretisation error is
+    # what pins it: trapezoidal (order 2) let Goddard's t1 slide to 0.012 (true 0.0235)
+    # with the singular phase's control on its bound; Hermite-Simpson pins it to 1e-7
+    sch = nlp0.scheme if nlp0.scheme.exact_degree >= 3 else scheme("hermite-simpson")
+    nlp = transcribe(nlp0.dae, sch, 0, "piecewise-constant",
                      tuple((n, p["end"] - p["start"]) for n, p in zip(counts, phases)))
     # the cost is flat in a switching time (second order), so Ipopt's default tolerance
     # leaves the time undetermined at the 1e-4 level: solve the refined problem tightly

@@ -43,14 +43,17 @@ def test_catalyst_mixing_switching_times_to_1e_5(solve_config):
 
 
 def test_goddard_refined_cost_is_mesh_independent(solve_config):
-    """Goddard refined: h(tf) agrees between 400 and 800 intervals to 1e-7 relative and with
-    the switching-time solve of REFERENCE.md (1.012836918) to 1e-7. Its first switching time
-    is ill-conditioned (the cost is flat in it): the refined t1 lands near 0.012 instead of
-    0.0235 with a cost 5e-8 above the optimum, so only t2 is checked, to 3e-3 of 0.07268."""
+    """Goddard refined (the trapezoidal first solve is refined with Hermite-Simpson): h(tf)
+    agrees between 400 and 800 intervals to 1e-7 relative and with the switching-time solve of
+    REFERENCE.md (1.012836918) to 1e-7; the switching times agree between the meshes to 1e-6
+    and with the published t1 = 0.02351, t2 = 0.07268 to 1e-5 (measured 0.0235098, 0.0726711).
+    With the trapezoidal scheme kept, t1 slid to 0.012 (the cost is flat in it)."""
     a, b = _two_meshes(solve_config("goddard"))
     assert abs(a.result.cost - b.result.cost) < 1e-7 * b.result.cost
     assert abs(b.result.cost - 1.012836918) < 1e-7
-    assert abs(b.switching_times[1] - 0.07268) < 3e-3
+    for ta, tb, ref in zip(a.switching_times, b.switching_times, (0.02351, 0.07268)):
+        assert abs(ta - tb) < 1e-6
+        assert abs(tb - ref) < 1e-5
 
 
 def test_chattering_is_not_refined(solve_config):
