@@ -18,7 +18,9 @@ CONFIG_KEYS = ("problem", "description", "transcription", "constraints", "solver
 TRANSCRIPTION_KEYS = ("method", "intervals", "degree", "controls")
 CONTROL_MODES = ("auto", "node", "piecewise-constant")
 CONSTRAINT_KEYS = ("method", "alpha", "beta", "enforce")
-SOLVER_KEYS = ("ipopt", "max_wall_time")
+SOLVER_KEYS = ("ipopt", "max_wall_time", "derivatives", "codegen")
+DERIVATIVES = ("interval", "graph")
+CODEGEN = ("auto", "on", "off")
 EXPECT_KEYS = ("cost", "rtol", "atol", "source")
 
 
@@ -52,6 +54,8 @@ class Config:
     output: Path
     expect: Expect | None
     overrides: tuple[str, ...] = field(default=())
+    derivatives: str = "interval"   # NLP derivatives: per-interval assembly or MX graph AD
+    codegen: str = "auto"           # compile the interval Functions to C: auto | on | off
 
     def solve(self, quiet: bool = False, strict: bool = False):
         """Compile and solve; returns a :class:`ocp.solve.Result` (see :func:`ocp.solve.solve`)."""
@@ -122,7 +126,7 @@ def parse_config(root: View, overrides=()) -> Config:
             beta=v["beta"].number() if v.has("beta") else (gain if gain is not None
                                                               else co.beta),
             enforce=enforce)
-    ipopt, wall = {}, None
+    ipopt, wall, derivatives, codegen = {}, None, "interval", "auto"
     if root.has("solver"):
         v = root["solver"].mapping(SOLVER_KEYS)
         if v.has("ipopt"):
@@ -135,6 +139,12 @@ def parse_config(root: View, overrides=()) -> Config:
                 ipopt[k] = ov.value
         if v.has("max_wall_time"):
             wall = v["max_wall_time"].number()
+        if v.has("derivatives"):
+            derivatives = v["derivatives"].text(DERIVATIVES)
+        if v.has("codegen"):
+            cv = v["codegen"]
+            codegen = {True: "on", False: "off"}.get(cv.value) if isinstance(cv.value, bool) \
+                else cv.text(CODEGEN)
     output = Path(root["output"].text() if root.has("output") else f"results/{problem.name}")
     expect = None
     if root.has("expect"):
@@ -143,7 +153,8 @@ def parse_config(root: View, overrides=()) -> Config:
                         rtol=v["rtol"].number() if v.has("rtol") else 1e-4,
                         atol=v["atol"].number() if v.has("atol") else 0.0,
                         source=v["source"].text() if v.has("source") else "")
-    return Config(root.tree.file, problem, tr, co, ipopt, wall, output, expect, tuple(overrides))
+    return Config(root.tree.file, problem, tr, co, ipopt, wall, output, expect, tuple(overrides),
+                  derivatives, codegen)
 
 
 def load_config(path: str | Path, overrides=()) -> Config:

@@ -48,6 +48,15 @@ def save(result: Result, out_dir: str | Path, extra: dict | None = None) -> Path
     return out
 
 
+def _derivatives_line(t: dict) -> str:
+    if not t:
+        return "-"
+    where = {"compiled": "compiled C (now)", "cached": "compiled C (cache)",
+             "off": "SX"}.get(t.get("codegen"), t.get("codegen", "?"))
+    return (f"{t.get('derivatives')} ({where}); evaluations "
+            f"{100 * t.get('evaluation_fraction', 0):.0f}% of the solve")
+
+
 def summary_table(result: Result) -> str:
     """A short plain-text table of the solve."""
     s = result.summary()
@@ -55,6 +64,7 @@ def summary_table(result: Result) -> str:
             ("cost", f"{s['cost']:.10g}"), ("final time", f"{s['tf']:.6g}"),
             ("iterations", str(s["iterations"])),
             ("build / solve time", f"{s['build_time_s']:.2f} s / {s['solve_time_s']:.2f} s"),
+            ("derivatives", _derivatives_line(s.get("timing", {}))),
             ("max defect", f"{s['max_defect']:.2e}"),
             ("max constraint violation", f"{s['max_constraint_violation']:.2e}"),
             ("max re-integration error", "failed" if s["max_reintegration_error"] is None

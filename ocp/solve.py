@@ -8,6 +8,8 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
+from .assembly import nlp_functions
+from .codegen import CodegenUnavailable
 from .analysis import Checks, Trajectory, checks, evaluate_outputs, extract, multipliers_at_nodes
 from .forces import ForceReport, force_report
 from .pmp import PMPReport, pmp_report
@@ -67,6 +69,7 @@ class Result:
     lam_x: np.ndarray = field(repr=False)
     compiled: Compiled = field(repr=False)
     history: dict = field(default_factory=dict, repr=False)   # Ipopt per-iteration statistics
+    timing: dict = field(default_factory=dict)   # derivatives used, evaluation / Ipopt split
 
     @property
     def message(self) -> str:
@@ -81,7 +84,8 @@ class Result:
             "problem": self.problem, "status": self.status, "ipopt_status": self.ipopt_status,
             "success": self.success, "cost": self.cost, "tf": self.tf,
             "iterations": self.iterations, "build_time_s": self.build_time_s,
-            "solve_time_s": self.solve_time_s, "max_defect": c.max_defect,
+            "solve_time_s": self.solve_time_s, "timing": self.timing,
+            "max_defect": c.max_defect,
             "max_constraint_violation": c.max_constraint_violation,
             "max_bound_violation": c.max_bound_violation,
             "max_reintegration_error": c.max_reintegration_error,
@@ -306,7 +310,13 @@ def solve_nlp(comp: Compiled, w0, lbx, ubx, quiet: bool = False,
     opts["iteration_callback"] = progress
     previous = _install_stop_handlers(progress)
     try:
-        solver = ca.nlpsol("ocp", "ipopt", nlp.problem, opts)
+        problem, derivative_opts, derivatives = nlp_functions(nlp, config.derivatives,
+                                                              config.codegen)
+    except CodegenUnavailable as exc:
+        raise OcpError(f"solver.codegen is on but {exc}", file=config.file,
+                       key="solver.codegen") from None
+    try:
+        solver = ca.nlpsol("ocp", "ipopt", problem, {**opts, **derivative_opts})
     except RuntimeError as exc:  # an unknown or mistyped Ipopt option
         detail = str(exc).strip().splitlines()[-1][:200]
         raise OcpError(f"Ipopt rejected the options {config.ipopt}: {detail}",
@@ -338,4 +348,16 @@ def solve_nlp(comp: Compiled, w0, lbx, ubx, quiet: bool = False,
         outputs=evaluate_outputs(nlp, tr), pmp=_certificate(nlp, tr, w, sol), w=w,
         lam_g=np.array(sol["lam_g"]).ravel(), lam_x=np.array(sol["lam_x"]).ravel(),
         compiled=comp, history={k: np.asarray(v, dtype=float) for k, v in
-                                stats.get("iterations", {}).items()})
+                                stats.get("iterations", {}).items()},
+        timing=_timing(stats, solve_time, derivatives))
+
+
+def _timing(stats: dict, solve_time: float, derivatives: dict) -> dict:
+    """How the derivatives were made, and the solve time split into CasADi function
+    evaluations (per function) and Ipopt itself."""
+    evals = {k[len("t_wall_"):]: float(v) for k, v in stats.items()
+             if k.startswith("t_wall_nlp_") and v}
+    total = sum(evals.values())
+    return {**derivatives, "evaluation_s": total, "ipopt_s": max(0.0, solve_time - total),
+            "evaluation_fraction": total / solve_time if solve_time > 0 else 0.0,
+            "evaluations": evals}

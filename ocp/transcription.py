@@ -41,6 +41,7 @@ class NLP:
     dae: DAE
     functions: dict = field(repr=False)
     controls: str = "node"   # "node" | "piecewise-constant"
+    parts: dict = field(default_factory=dict, repr=False)   # w, args, head, tail, terminal
 
     @property
     def N(self) -> int:
@@ -204,9 +205,9 @@ def transcribe(dae: DAE, sc: Scheme, N: int, controls: str = "node",
     t_nodes_mx = (m.t0 + ca.mtimes(ca.DM(E), d)).T                 # 1 x (N + 1)
     Xint = Z[rows["X_int"], :]
     Uint = Z[rows["U_int"], :]
-    mapped = interval.map(N)
-    out = mapped(x_nodes[:, :N], uk, Xint, Uint, x_nodes[:, 1:], uk1, Z[rows["slack"], :],
-                 t_nodes_mx[:, :N], t_nodes_mx[:, 1:] - t_nodes_mx[:, :N], tf)
+    args = [x_nodes[:, :N], uk, Xint, Uint, x_nodes[:, 1:], uk1, Z[rows["slack"], :],
+            t_nodes_mx[:, :N], t_nodes_mx[:, 1:] - t_nodes_mx[:, :N], tf]
+    out = interval.map(N)(*args)
     defect, path, inv, quad = out
 
     # node 0: path constraints (state-only ones for Radau) and invariants -------------------
@@ -224,6 +225,9 @@ def transcribe(dae: DAE, sc: Scheme, N: int, controls: str = "node",
     span = ca.sum1(d) - (tf - m.t0) if phases else ca.MX(0, 1)   # durations fill [t0, tf]
     g = ca.vertcat(*g0, ca.vec(G), bc, span)
     J = m.sense * (fns["phi"](x_nodes[:, N], tf) + ca.sum2(quad))
+    # the same NLP in pieces, for derivatives assembled per interval (ocp.assembly)
+    parts = {"w": w, "args": args, "head": ca.vertcat(*g0), "tail": ca.vertcat(bc, span),
+             "terminal": fns["phi"](x_nodes[:, N], tf), "sense": m.sense}
 
     # constraint index map -------------------------------------------------------------------
     n0 = n_path0 + (2 * nc if nc else 0)
@@ -296,7 +300,7 @@ def transcribe(dae: DAE, sc: Scheme, N: int, controls: str = "node",
     w0 = np.clip(w0, lbx, ubx)
 
     return NLP({"x": w, "f": J, "g": g}, lbx, ubx, lbg, ubg, w0, idx, gidx, E, sc, dae,
-               {**fns, "interval": interval}, controls)
+               {**fns, "interval": interval}, controls, parts)
 
 
 def interval_inputs(nlp: NLP, w: np.ndarray) -> list:

@@ -96,9 +96,17 @@ def test_progress_lines_when_not_a_terminal(root, tmp_path):
 
 
 def _start(root, tmp_path):
+    """A golf-swing solve slow enough to interrupt (SX evaluation, 240 intervals: ~20 s),
+    returned once Ipopt has reported its first iteration."""
     import subprocess as sp
-    return sp.Popen([sys.executable, "-m", "ocp", "solve", str(root / "configs/golf_swing.yaml"),
-                     "--out", str(tmp_path), "--quiet"], stdout=sp.PIPE, stderr=sp.PIPE, text=True)
+    p = sp.Popen([sys.executable, "-m", "ocp", "solve", str(root / "configs/golf_swing.yaml"),
+                  "--out", str(tmp_path), "--set", "solver.codegen=off",
+                  "--set", "transcription.intervals=240"],
+                 stdout=sp.PIPE, stderr=sp.PIPE, text=True)
+    for line in p.stderr:
+        if line.strip().startswith("iter"):
+            break
+    return p
 
 
 import pytest  # noqa: E402
@@ -111,7 +119,7 @@ def test_signal_stops_solve_and_saves_iterate(root, tmp_path, sig, code):
     import signal
     import time
     p = _start(root, tmp_path)
-    time.sleep(4.0)                      # inside Ipopt (the golf swing takes ~30 s)
+    time.sleep(0.5)                      # inside Ipopt
     p.send_signal(getattr(signal, sig))
     out, err = p.communicate(timeout=60)
     assert p.returncode == code, err

@@ -1,0 +1,82 @@
+"""Compile small SX Functions to C shared libraries, cached on disk by a hash of the model.
+
+The per-interval Functions of a transcription (values, Jacobian, Lagrangian Hessian) do not
+depend on the number of intervals, so one compilation serves every mesh of a model: the cache
+key is a SHA-256 of the Functions' serialisation, the CasADi version and the compiler flags.
+The library is written to a temporary name and renamed into place (atomic), so parallel
+solves never load a half-written file. Cache directory: $OCP_CACHE_DIR, else
+$XDG_CACHE_HOME/ocp, else ~/.cache/ocp.
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import subprocess
+import tempfile
+from pathlib import Path
+
+import casadi as ca
+
+FLAGS = ("-O1", "-fPIC", "-shared")
+"""Compiler flags: -O1 compiles the large generated expressions several times faster than
+-O2/-O3 for the same evaluation speed on these straight-line codes."""
+
+
+class CodegenUnavailable(RuntimeError):
+    """No working C compiler, or the compilation failed."""
+
+
+def cache_dir() -> Path:
+    """Where compiled libraries are kept."""
+    if os.environ.get("OCP_CACHE_DIR"):
+        return Path(os.environ["OCP_CACHE_DIR"])
+    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    return Path(base) / "ocp"
+
+
+def compiler() -> str | None:
+    """The C compiler to use: $CC, else cc, gcc or clang on the PATH."""
+    for name in filter(None, (os.environ.get("CC"), "cc", "gcc", "clang")):
+        path = shutil.which(name)
+        if path:
+            return path
+    return None
+
+
+def model_hash(functions: list[ca.Function]) -> str:
+    """A key for the compiled code of ``functions``: changes whenever their math does."""
+    h = hashlib.sha256()
+    h.update(ca.__version__.encode())
+    h.update(" ".join(FLAGS).encode())
+    for f in functions:
+        h.update(f.name().encode())
+        h.update(f.serialize().encode())
+    return h.hexdigest()
+
+
+def compile_functions(functions: list[ca.Function]) -> tuple[list[ca.Function], bool]:
+    """``functions`` as compiled externals (same names, inputs and outputs) and whether the
+    library came from the cache. Raises CodegenUnavailable without a working compiler."""
+    cc = compiler()
+    if cc is None:
+        raise CodegenUnavailable("no C compiler found (set CC, or install cc/gcc/clang)")
+    key = model_hash(functions)
+    so = cache_dir() / f"ocp_{key[:24]}.so"
+    hit = so.exists()
+    if not hit:
+        so.parent.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryDirectory(dir=so.parent) as tmp:
+            cg = ca.CodeGenerator(f"ocp_{key[:24]}.c", {"with_header": False})
+            for f in functions:
+                cg.add(f)
+            src = cg.generate(tmp + os.sep)
+            tmp_so = Path(tmp) / so.name
+            run = subprocess.run([cc, *FLAGS, src, "-o", str(tmp_so), "-lm"],
+                                 capture_output=True, text=True)
+            if run.returncode != 0:
+                raise CodegenUnavailable(f"{cc} failed: {run.stderr.strip()[:500]}")
+            os.replace(tmp_so, so)
+    # finite differences only so that CasADi can build (never evaluate, see ocp.assembly) the
+    # derivative Functions nlpsol creates by default
+    return [ca.external(f.name(), str(so), {"enable_fd": True}) for f in functions], hit
