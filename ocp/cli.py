@@ -42,6 +42,9 @@ def _parser() -> argparse.ArgumentParser:
                    help="re-solve the detected arc sequence with the switching times as "
                    "decision variables (results in DIR/refined/)")
     s.add_argument("--plot", action="store_true", help="also write the figures to DIR/plots/")
+    s.add_argument("--warm-start", metavar="RESULTS_DIR",
+                   help="start from a previous solution: exactly (with multipliers) on the same "
+                   "mesh, interpolated onto another")
     pl = sub.add_parser("plot", help="draw the figures of a results directory",
                         description="Write figures (states, controls with their arcs, costates, "
                         "switching functions, Hamiltonian, forces) to RESULTS_DIR/plots/.")
@@ -146,7 +149,8 @@ def _solve(args) -> int:
     from .solve import solve
 
     config = load_config(args.config, args.overrides)
-    result = solve(config, quiet=args.quiet, verbose=args.verbose)
+    result = solve(config, quiet=args.quiet, verbose=args.verbose,
+                   warm_start_from=args.warm_start)
     extra = {}
     if args.refine_structure and result.success:
         from .refine import RefinementNotApplicable, refine_structure

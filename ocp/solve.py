@@ -70,6 +70,7 @@ class Result:
     compiled: Compiled = field(repr=False)
     history: dict = field(default_factory=dict, repr=False)   # Ipopt per-iteration statistics
     timing: dict = field(default_factory=dict)   # derivatives used, evaluation / Ipopt split
+    warm_start: str | None = None                # None, "same mesh" or "interpolated"
 
     @property
     def message(self) -> str:
@@ -85,6 +86,7 @@ class Result:
             "success": self.success, "cost": self.cost, "tf": self.tf,
             "iterations": self.iterations, "build_time_s": self.build_time_s,
             "solve_time_s": self.solve_time_s, "timing": self.timing,
+            "warm_start": self.warm_start,
             "max_defect": c.max_defect,
             "max_constraint_violation": c.max_constraint_violation,
             "max_bound_violation": c.max_bound_violation,
@@ -284,26 +286,42 @@ def ipopt_options(config: Config, quiet: bool) -> dict:
 
 
 def solve(config: Config, quiet: bool = False, strict: bool = False,
-          verbose: bool = False) -> Result:
+          verbose: bool = False, warm_start_from=None) -> Result:
     """Compile ``config``, solve with Ipopt, and check the answer. ``strict`` raises on failure.
-    Progress lines go to stderr unless ``quiet``; ``verbose`` shows Ipopt's own log instead."""
+    Progress lines go to stderr unless ``quiet``; ``verbose`` shows Ipopt's own log instead.
+    ``warm_start_from``: a results directory whose solution starts the solve (ocp.warmstart)."""
     comp = compile_config(config)
     nlp = comp.nlp
-    for w in model_warnings(nlp):
-        if not quiet:
-            print(f"ocp: warning: {w}", file=sys.stderr)
-    result = solve_nlp(comp, nlp.w0, nlp.lbx, nlp.ubx, quiet, verbose)
+    w0, warm = nlp.w0, None
+    if warm_start_from is not None:
+        from .warmstart import warm_start
+        warm = warm_start(nlp, warm_start_from)
+        w0 = warm.w0
+    else:
+        for w in model_warnings(nlp):
+            if not quiet:
+                print(f"ocp: warning: {w}", file=sys.stderr)
+    result = solve_nlp(comp, w0, nlp.lbx, nlp.ubx, quiet, verbose, warm)
     if strict and not result.success:
         raise SolveFailed(result.message)
     return result
 
 
 def solve_nlp(comp: Compiled, w0, lbx, ubx, quiet: bool = False,
-              verbose: bool = False) -> Result:
-    """Solve a compiled NLP from the guess w0 within the bounds [lbx, ubx]; check the answer."""
+              verbose: bool = False, warm=None) -> Result:
+    """Solve a compiled NLP from the guess w0 within the bounds [lbx, ubx]; check the answer.
+    ``warm`` (an ocp.warmstart.WarmStart) adds its multipliers and Ipopt's warm-start options."""
     nlp, config = comp.nlp, comp.config
     start = time.perf_counter()
     opts = ipopt_options(config, quiet or not verbose)
+    duals = {}
+    if warm is not None:   # the config's own Ipopt options still win
+        from .warmstart import IPOPT_PRIMAL_WARM, IPOPT_WARM
+        if warm.lam_g0 is not None:
+            opts["ipopt"] = {**IPOPT_WARM, **opts["ipopt"]}
+            duals = {"lam_g0": warm.lam_g0, "lam_x0": warm.lam_x0}
+        else:
+            opts["ipopt"] = {**IPOPT_PRIMAL_WARM, **opts["ipopt"]}
     from .progress import Progress
     progress = Progress(nlp.w0.size, nlp.lbg.size, nlp.lbg, nlp.ubg, comp.model.sense,
                         quiet=quiet or verbose)
@@ -324,7 +342,7 @@ def solve_nlp(comp: Compiled, w0, lbx, ubx, quiet: bool = False,
     comp = Compiled(comp.config, comp.model, nlp, comp.build_time_s + time.perf_counter() - start)
     start = time.perf_counter()
     try:
-        sol = solver(x0=w0, lbx=lbx, ubx=ubx, lbg=nlp.lbg, ubg=nlp.ubg)
+        sol = solver(x0=w0, lbx=lbx, ubx=ubx, lbg=nlp.lbg, ubg=nlp.ubg, **duals)
     finally:
         _restore_handlers(previous)
     solve_time = time.perf_counter() - start
@@ -349,7 +367,8 @@ def solve_nlp(comp: Compiled, w0, lbx, ubx, quiet: bool = False,
         lam_g=np.array(sol["lam_g"]).ravel(), lam_x=np.array(sol["lam_x"]).ravel(),
         compiled=comp, history={k: np.asarray(v, dtype=float) for k, v in
                                 stats.get("iterations", {}).items()},
-        timing=_timing(stats, solve_time, derivatives))
+        timing=_timing(stats, solve_time, derivatives),
+        warm_start=None if warm is None else warm.source)
 
 
 def _timing(stats: dict, solve_time: float, derivatives: dict) -> dict:
