@@ -21,9 +21,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from .collocation import scheme
-from .dae import project_onto_invariants
 from .solve import Compiled, Result, solve_nlp
 from .transcription import transcribe
+from .warmstart import interpolate_onto
 
 
 @dataclass(frozen=True)
@@ -97,23 +97,8 @@ def refine_structure(result: Result, intervals: int | None = None,
             if kind in ("lower", "upper"):
                 lbx[cols] = ubx[cols] = m.u_lb[i] if kind == "lower" else m.u_ub[i]
     # guess: the first solve, interpolated onto the phase meshes
-    t_new, _ = nlp.times(w0)
+    w0 = np.clip(interpolate_onto(nlp, w0, tr.t, tr.x, tr.u), lbx, ubx)
     idx = nlp.w_index
-    for i in range(m.nx):
-        w0[idx["x"][i]] = np.interp(t_new, tr.t, tr.x[i])
-        if idx["X_int"].size:
-            ts = t_new[:-1][None, :] + nlp.scheme.c[nlp.scheme.interior][:, None] * \
-                np.diff(t_new)[None, :]
-            w0[idx["X_int"][i]] = np.interp(ts, tr.t, tr.x[i])
-    mid = 0.5 * (t_new[:-1] + t_new[1:])
-    for i in range(m.nu):
-        w0[idx["u"][i]] = np.interp(mid, tr.t, tr.u[i])
-    if nlp.dae.nc:
-        for key in ("x", "X_int"):
-            ix = idx[key].reshape(m.nx, -1)
-            if ix.size:
-                w0[ix] = project_onto_invariants(nlp.dae, w0[ix])
-    w0 = np.clip(w0, lbx, ubx)
     refined = solve_nlp(comp, w0, lbx, ubx, quiet)
     d = refined.w[idx["durations"]]
     times = tuple(float(t0 + s) for s in np.cumsum(d)[:-1])
