@@ -53,6 +53,10 @@ def _parser() -> argparse.ArgumentParser:
     pl.add_argument("--what", nargs="+", metavar="NAME",
                     help="states controls costates switching hamiltonian forces")
     pl.add_argument("--format", default="png", choices=("png", "svg", "pdf"))
+    sc = sub.add_parser("schema", help="print the JSON Schema of problem or config files",
+                        description="Print the JSON Schema (draft 2020-12) of problem or config "
+                        "files, built from the loader's own key definitions, for editors.")
+    sc.add_argument("kind", choices=("problem", "config"))
     i = sub.add_parser("inspect", help="geometry of a mechanism: n, c, dim Q_c, ranks, ...",
                        description="Print the geometry of a mechanics problem at its initial "
                        "guess (projected onto Phi = 0): n, c, dim Q_c, rank and smallest "
@@ -86,6 +90,14 @@ def _plot(args) -> int:
         raise OcpError(f"unknown figure {bad[0]}", hint="choose from " + ", ".join(FIGURES))
     for p in plot_results(results, args.what, args.format):
         print(p)
+    return EXIT_OK
+
+
+def _schema(args) -> int:
+    import json
+
+    from .schema import config_schema, problem_schema
+    print(json.dumps(problem_schema() if args.kind == "problem" else config_schema(), indent=1))
     return EXIT_OK
 
 
@@ -182,7 +194,8 @@ def main(argv=None) -> int:
         return EXIT_INPUT
     from .errors import OcpError
     try:
-        return {"solve": _solve, "inspect": _inspect, "plot": _plot}[args.command](args)
+        return {"solve": _solve, "inspect": _inspect, "plot": _plot,
+                "schema": _schema}[args.command](args)
     except OcpError as exc:
         print(f"ocp: error: {exc}", file=sys.stderr)
         return EXIT_INPUT

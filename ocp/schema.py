@@ -1,0 +1,104 @@
+"""JSON Schemas of problem and config files, built from the key tuples the loaders check.
+
+``ocp schema problem`` / ``ocp schema config`` print them (draft 2020-12) for editors (e.g.
+the YAML language server: ``# yaml-language-server: $schema=problem.schema.json``). The key
+sets, required keys and choices are the loaders' own constants, so the schema cannot drift
+from what ``ocp solve`` accepts; value checks that need the model (expressions, dimensions)
+stay with the loader.
+"""
+from __future__ import annotations
+
+from . import config as C
+from . import multibody_spec as MB
+from . import spec as S
+
+DOCS = "docs/language.md"
+EXPR = {"type": ["string", "number"], "description": "expression (see the language reference)"}
+PAIR = {"type": "array", "items": {"type": ["string", "number", "null"]}, "minItems": 2,
+        "maxItems": 2, "description": "[lower, upper]; null for none"}
+EXPR_MAP = {"type": "object", "additionalProperties": EXPR}
+
+
+def _obj(keys, required=(), props=None, doc="") -> dict:
+    """An object with exactly ``keys`` (unknown keys are errors, as in the loader)."""
+    props = props or {}
+    out = {"type": "object", "additionalProperties": False,
+           "properties": {k: props.get(k, {}) for k in keys}}
+    if required:
+        out["required"] = list(required)
+    if doc:
+        out["description"] = doc
+    return out
+
+
+def _variable(control: bool) -> dict:
+    keys = S.CONTROL_KEYS if control else S.VARIABLE_KEYS
+    return _obj(keys, props={"bounds": PAIR, "initial": EXPR, "final": EXPR,
+                             "guess": {"anyOf": [EXPR, {"type": "array", "items": EXPR}]},
+                             "unit": {"type": "string"}, "description": {"type": "string"}})
+
+
+def problem_schema() -> dict:
+    """Schema of a problem file."""
+    body = _obj(MB.BODY_KEYS, ("mass", "inertia"),
+                {"mass": EXPR, "inertia": EXPR, "com": PAIR,
+                 "markers": {"type": "object", "additionalProperties": PAIR}})
+    joint = _obj(MB.JOINT_KEYS, ("type", "parent", "child"),
+                 {"type": {"enum": list(MB.JOINT_TYPES)}, "parent": {"type": "string"},
+                  "child": {"type": "string"}, "parent_point": {"type": ["string", "array"]},
+                  "child_point": {"type": ["string", "array"]}, "cut": {"type": "boolean"}})
+    muscle = _obj(S.MUSCLE_KEYS, ("length", "max_force", "activation"),
+                  {k: EXPR for k in S.MUSCLE_KEYS})
+    mechanics = _obj(S.MECHANICS_KEYS, ("coordinates",), {
+        "coordinates": {"anyOf": [{"type": "array", "items": {"type": "string"}},
+                                  {"enum": ["relative", "absolute"]}]},
+        "kinetic_energy": EXPR, "potential_energy": EXPR, "constraints": EXPR_MAP,
+        "generalized_forces": EXPR_MAP, "gravity": PAIR,
+        "bodies": {"type": "object", "additionalProperties": body, "properties": {
+            MB.GROUND: _obj(("markers", "description"), props={
+                "markers": {"type": "object", "additionalProperties": PAIR}})}},
+        "joints": {"type": "object", "additionalProperties": joint},
+        "muscles": {"type": "object", "additionalProperties": muscle}})
+    constraints = {"anyOf": [{"type": "array", "items": {"type": "string"}}, EXPR_MAP]}
+    schema = _obj(S.PROBLEM_KEYS, ("name", "objective"), {
+        "name": {"type": "string"}, "source": {"type": "string"},
+        "description": {"type": "string"}, "parameters": EXPR_MAP, "definitions": EXPR_MAP,
+        "states": {"type": "object", "additionalProperties": _variable(False)},
+        "controls": {"type": "object", "additionalProperties": _variable(True)},
+        "dynamics": EXPR_MAP, "mechanics": mechanics,
+        "time": _obj(S.TIME_KEYS, ("final",), {"initial": EXPR, "final": EXPR,
+                                              "bounds": PAIR, "guess": EXPR}),
+        "path_constraints": constraints, "initial_constraints": constraints,
+        "final_constraints": constraints, "outputs": EXPR_MAP,
+        "objective": _obj(S.OBJECTIVE_KEYS, props={
+            "sense": {"enum": ["minimize", "maximize"]}, "terminal": EXPR, "running": EXPR}),
+        "reference": _obj(S.REFERENCE_KEYS, props={"states": EXPR_MAP, "controls": EXPR_MAP,
+                                                   "costates": EXPR_MAP})},
+        doc=f"ocp problem file ({DOCS})")
+    return {"$schema": "https://json-schema.org/draft/2020-12/schema",
+            "title": "ocp problem", **schema}
+
+
+def config_schema() -> dict:
+    """Schema of a solve config file."""
+    num = {"type": "number"}
+    schema = _obj(C.CONFIG_KEYS, ("problem",), {
+        "problem": {"type": "string"}, "output": {"type": "string"},
+        "transcription": _obj(C.TRANSCRIPTION_KEYS, props={
+            "method": {"enum": ["trapezoidal", "hermite-simpson", "radau"]},
+            "intervals": {"type": "integer", "minimum": 1},
+            "degree": {"type": "integer", "minimum": 1},
+            "controls": {"enum": list(C.CONTROL_MODES)}}),
+        "constraints": _obj(C.CONSTRAINT_KEYS, props={
+            "method": {"enum": ["baumgarte", "projection"]}, "alpha": num, "beta": num,
+            "enforce": {"enum": ["all", "first"]}}),
+        "solver": _obj(C.SOLVER_KEYS, props={
+            "ipopt": {"type": "object",
+                      "additionalProperties": {"type": ["number", "string", "boolean"]}},
+            "max_wall_time": num, "derivatives": {"enum": list(C.DERIVATIVES)},
+            "codegen": {"enum": [*C.CODEGEN, True, False]}}),
+        "expect": _obj(C.EXPECT_KEYS, ("cost",), {"cost": num, "rtol": num, "atol": num,
+                                                  "source": {"type": "string"}})},
+        doc=f"ocp solve config ({DOCS})")
+    return {"$schema": "https://json-schema.org/draft/2020-12/schema",
+            "title": "ocp config", **schema}
