@@ -111,7 +111,14 @@ def measure(variant: str, name: str, N: int, cache: str, timeout: float) -> dict
 
 
 def _peak_rss_mb() -> float:
-    """This process's peak resident memory (Linux reports KiB)."""
+    """This process's peak resident memory: VmHWM (reset at exec, unlike ru_maxrss, which
+    keeps the forking parent's high-water mark)."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("VmHWM:"):
+                return float(line.split()[1]) / 1024.0
+    except OSError:
+        pass
     import resource
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
