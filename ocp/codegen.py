@@ -65,18 +65,26 @@ def compile_functions(functions: list[ca.Function]) -> tuple[list[ca.Function], 
     so = cache_dir() / f"ocp_{key[:24]}.so"
     hit = so.exists()
     if not hit:
-        so.parent.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryDirectory(dir=so.parent) as tmp:
-            cg = ca.CodeGenerator(f"ocp_{key[:24]}.c", {"with_header": False})
-            for f in functions:
-                cg.add(f)
-            src = cg.generate(tmp + os.sep)
-            tmp_so = Path(tmp) / so.name
-            run = subprocess.run([cc, *FLAGS, src, "-o", str(tmp_so), "-lm"],
-                                 capture_output=True, text=True)
-            if run.returncode != 0:
-                raise CodegenUnavailable(f"{cc} failed: {run.stderr.strip()[:500]}")
-            os.replace(tmp_so, so)
+        try:
+            _build(functions, cc, so, key)
+        except OSError as exc:   # an unwritable cache directory, a vanished compiler
+            raise CodegenUnavailable(f"cannot build in {so.parent}: {exc}") from None
     # finite differences only so that CasADi can build (never evaluate, see ocp.assembly) the
     # derivative Functions nlpsol creates by default
     return [ca.external(f.name(), str(so), {"enable_fd": True}) for f in functions], hit
+
+
+def _build(functions: list, cc: str, so: Path, key: str) -> None:
+    """Generate, compile and atomically place the library ``so``."""
+    so.parent.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(dir=so.parent) as tmp:
+        cg = ca.CodeGenerator(f"ocp_{key[:24]}.c", {"with_header": False})
+        for f in functions:
+            cg.add(f)
+        src = cg.generate(tmp + os.sep)
+        tmp_so = Path(tmp) / so.name
+        run = subprocess.run([cc, *FLAGS, src, "-o", str(tmp_so), "-lm"],
+                             capture_output=True, text=True)
+        if run.returncode != 0:
+            raise CodegenUnavailable(f"{cc} failed: {run.stderr.strip()[:500]}")
+        os.replace(tmp_so, so)

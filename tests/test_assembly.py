@@ -87,3 +87,14 @@ def test_without_a_compiler_auto_falls_back_and_on_is_an_input_error(root, monke
                         "--out", str(tmp_path / "o"), "--set", "solver.codegen=on"],
                        capture_output=True, text=True)
     assert p.returncode == 2 and "solver.codegen" in p.stderr and "Traceback" not in p.stderr
+
+
+def test_unwritable_cache_falls_back_to_sx(root, monkeypatch, tmp_path):
+    """A cache path that cannot be a directory (here a regular file) is not fatal: codegen
+    auto reports it as unavailable and the solve evaluates SX, with the same cost."""
+    monkeypatch.chdir(root)
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    monkeypatch.setenv("OCP_CACHE_DIR", str(blocker / "cache"))
+    r = ocp.load_config("configs/hager.yaml").solve(quiet=True)
+    assert r.timing["codegen"].startswith("unavailable") and abs(r.cost - 0.864164497769) < 1e-8
