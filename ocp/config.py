@@ -14,7 +14,8 @@ from .spec import ProblemSpec, load_problem
 from .yamlio import Tree, View, load_file, load_scalar
 
 CONFIG_KEYS = ("problem", "description", "transcription", "constraints", "solver", "output",
-               "expect")
+               "expect", "mesh_refinement")
+MESH_REFINEMENT_KEYS = ("tolerance", "max_iterations", "max_intervals")
 TRANSCRIPTION_KEYS = ("method", "intervals", "degree", "controls")
 CONTROL_MODES = ("auto", "node", "piecewise-constant")
 CONSTRAINT_KEYS = ("method", "alpha", "beta", "enforce")
@@ -54,6 +55,7 @@ class Config:
     output: Path
     expect: Expect | None
     overrides: tuple[str, ...] = field(default=())
+    mesh_refinement: dict | None = None   # {tolerance, max_iterations, max_intervals}
     derivatives: str = "interval"   # NLP derivatives: per-interval assembly or MX graph AD
     codegen: str = "auto"           # compile the interval Functions to C: auto | on | off
 
@@ -153,8 +155,19 @@ def parse_config(root: View, overrides=()) -> Config:
                         rtol=v["rtol"].number() if v.has("rtol") else 1e-4,
                         atol=v["atol"].number() if v.has("atol") else 0.0,
                         source=v["source"].text() if v.has("source") else "")
+    refine = None
+    if root.has("mesh_refinement"):
+        v = root["mesh_refinement"].mapping(MESH_REFINEMENT_KEYS, required=("tolerance",))
+        tol = v["tolerance"].number()
+        if not tol > 0:
+            raise v["tolerance"].error("must be positive")
+        refine = {"tolerance": tol,
+                  "max_iterations": v["max_iterations"].integer(0)
+                  if v.has("max_iterations") else 6,
+                  "max_intervals": v["max_intervals"].integer(1)
+                  if v.has("max_intervals") else 5000}
     return Config(root.tree.file, problem, tr, co, ipopt, wall, output, expect, tuple(overrides),
-                  derivatives, codegen)
+                  refine, derivatives, codegen)
 
 
 def load_config(path: str | Path, overrides=()) -> Config:

@@ -57,6 +57,11 @@ def _derivatives_line(t: dict) -> str:
             f"{100 * t.get('evaluation_fraction', 0):.0f}% of the solve")
 
 
+def _mesh_line(mr: dict) -> str:
+    path = " -> ".join(f"{h['intervals']} ({h['max_error']:.1e})" for h in mr["history"])
+    return f"{'converged' if mr['converged'] else 'NOT converged'}: intervals (max error) {path}"
+
+
 def summary_table(result: Result) -> str:
     """A short plain-text table of the solve."""
     s = result.summary()
@@ -65,6 +70,8 @@ def summary_table(result: Result) -> str:
             ("iterations", str(s["iterations"])),
             ("build / solve time", f"{s['build_time_s']:.2f} s / {s['solve_time_s']:.2f} s"),
             ("derivatives", _derivatives_line(s.get("timing", {}))),
+            *([("mesh refinement", _mesh_line(s["mesh_refinement"]))]
+              if s.get("mesh_refinement") else []),
             ("max defect", f"{s['max_defect']:.2e}"),
             ("max constraint violation", f"{s['max_constraint_violation']:.2e}"),
             ("max re-integration error", "failed" if s["max_reintegration_error"] is None

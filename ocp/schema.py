@@ -97,6 +97,10 @@ def config_schema() -> dict:
                       "additionalProperties": {"type": ["number", "string", "boolean"]}},
             "max_wall_time": num, "derivatives": {"enum": list(C.DERIVATIVES)},
             "codegen": {"enum": [*C.CODEGEN, True, False]}}),
+        "mesh_refinement": _obj(C.MESH_REFINEMENT_KEYS, ("tolerance",), {
+            "tolerance": {"type": "number", "exclusiveMinimum": 0},
+            "max_iterations": {"type": "integer", "minimum": 0},
+            "max_intervals": {"type": "integer", "minimum": 1}}),
         "expect": _obj(C.EXPECT_KEYS, ("cost",), {"cost": num, "rtol": num, "atol": num,
                                                   "source": {"type": "string"}})},
         doc=f"ocp solve config ({DOCS})")

@@ -71,6 +71,7 @@ class Result:
     history: dict = field(default_factory=dict, repr=False)   # Ipopt per-iteration statistics
     timing: dict = field(default_factory=dict)   # derivatives used, evaluation / Ipopt split
     warm_start: str | None = None                # None, "same mesh" or "interpolated"
+    mesh_refinement: dict | None = None          # ocp.mesh.MeshRefinement.summary()
 
     @property
     def message(self) -> str:
@@ -86,13 +87,13 @@ class Result:
             "success": self.success, "cost": self.cost, "tf": self.tf,
             "iterations": self.iterations, "build_time_s": self.build_time_s,
             "solve_time_s": self.solve_time_s, "timing": self.timing,
-            "warm_start": self.warm_start,
+            "warm_start": self.warm_start, "mesh_refinement": self.mesh_refinement,
             "max_defect": c.max_defect,
             "max_constraint_violation": c.max_constraint_violation,
             "max_bound_violation": c.max_bound_violation,
             "max_reintegration_error": c.max_reintegration_error,
             "transcription": {"method": cfg.transcription.method,
-                              "intervals": cfg.transcription.intervals,
+                              "intervals": int(self.compiled.nlp.N),
                               "controls": self.compiled.nlp.controls}
             | ({"degree": cfg.transcription.degree}
                if cfg.transcription.method == "radau" else {}),
@@ -263,14 +264,16 @@ def model_warnings(nlp: NLP) -> list[str]:
     return out
 
 
-def compile_config(config: Config) -> Compiled:
-    """YAML spec -> Model -> DAE -> collocation NLP (timed)."""
+def compile_config(config: Config, mesh=None, dae=None) -> Compiled:
+    """YAML spec -> Model -> DAE -> collocation NLP (timed); ``mesh`` (node fractions)
+    replaces the uniform mesh, ``dae`` reuses an already built model and DAE."""
     start = time.perf_counter()
-    model = compile_model(config.problem)
-    dae = build_dae(model, config.constraints)
+    if dae is None:
+        dae = build_dae(compile_model(config.problem), config.constraints)
+    model = dae.model
     tr = config.transcription
     nlp = transcribe(dae, scheme(tr.method, tr.degree), tr.intervals,
-                     resolve_controls(dae, tr.controls))
+                     resolve_controls(dae, tr.controls), mesh=mesh)
     return Compiled(config, model, nlp, time.perf_counter() - start)
 
 
@@ -290,6 +293,17 @@ def solve(config: Config, quiet: bool = False, strict: bool = False,
     """Compile ``config``, solve with Ipopt, and check the answer. ``strict`` raises on failure.
     Progress lines go to stderr unless ``quiet``; ``verbose`` shows Ipopt's own log instead.
     ``warm_start_from``: a results directory whose solution starts the solve (ocp.warmstart)."""
+    if config.mesh_refinement is not None and warm_start_from is None:
+        import dataclasses
+
+        from .mesh import refine_mesh
+        mr = refine_mesh(config, config.mesh_refinement["tolerance"],
+                         config.mesh_refinement["max_iterations"],
+                         config.mesh_refinement["max_intervals"], quiet)
+        result = dataclasses.replace(mr.result, mesh_refinement=mr.summary())
+        if strict and not result.success:
+            raise SolveFailed(result.message)
+        return result
     comp = compile_config(config)
     nlp = comp.nlp
     w0, warm = nlp.w0, None

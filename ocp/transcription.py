@@ -146,15 +146,23 @@ def phase_matrix(phases) -> np.ndarray:
 
 
 def transcribe(dae: DAE, sc: Scheme, N: int, controls: str = "node",
-               phases: tuple | None = None) -> NLP:
+               phases: tuple | None = None, mesh: np.ndarray | None = None) -> NLP:
     """Build the collocation NLP on a uniform mesh of N intervals.
 
     ``controls``: "node" (a control at every stage, shared at the nodes for Lobatto schemes)
     or "piecewise-constant" (one control per interval, held at all its stages).
     ``phases``: ((intervals, duration guess), ...) splits the horizon into phases whose
-    durations are decision variables (summing to tf - t0), each meshed uniformly."""
+    durations are decision variables (summing to tf - t0), each meshed uniformly.
+    ``mesh``: node fractions 0 = tau_0 < ... < tau_N = 1 of a non-uniform single-phase mesh
+    (t_k = t0 + tau_k (tf - t0)); N is then len(mesh) - 1."""
     if phases is not None:
         N = sum(n for n, _ in phases)
+    elif mesh is not None:
+        mesh = np.asarray(mesh, dtype=float)
+        if mesh.ndim != 1 or mesh.size < 2 or mesh[0] != 0.0 or mesh[-1] != 1.0 or \
+                (np.diff(mesh) <= 0).any():
+            raise ValueError("mesh: increasing node fractions from 0 to 1")
+        N = mesh.size - 1
     m = dae.model
     nx, nu, nc = m.nx, m.nu, dae.nc
     pc = controls == "piecewise-constant"
@@ -200,7 +208,8 @@ def transcribe(dae: DAE, sc: Scheme, N: int, controls: str = "node",
     idx["tf"] = np.array([itf]) if m.free_tf else np.array([], dtype=int)
     idx["durations"] = np.arange(nw - P, nw)
     tf = w[itf] if m.free_tf else ca.MX(m.tf_value)
-    E = phase_matrix([n for n, _ in phases]) if phases else np.linspace(0, 1, N + 1)[:, None]
+    E = phase_matrix([n for n, _ in phases]) if phases else (
+        mesh[:, None] if mesh is not None else np.linspace(0, 1, N + 1)[:, None])
     d = w[nw - P:] if phases else tf - m.t0
     t_nodes_mx = (m.t0 + ca.mtimes(ca.DM(E), d)).T                 # 1 x (N + 1)
     Xint = Z[rows["X_int"], :]
