@@ -363,6 +363,10 @@ def solve_nlp(comp: Compiled, w0, lbx, ubx, quiet: bool = False,
     progress.close()
     stats = solver.stats()
     ipopt_status = str(stats.get("return_status", "unknown"))
+    if ipopt_status == "Invalid_Option":   # a value Ipopt refuses at solve time
+        raise OcpError(f"Ipopt refused an option value in {config.ipopt} (Invalid_Option), "
+                       "e.g. a linear_solver this Ipopt build lacks (the bundled one has "
+                       "mumps and spral)", file=config.file, key="solver.ipopt")
     status = STATUS_WORDS.get(ipopt_status, ipopt_status.lower())
     if progress.stop_requested is not None:
         status = f"interrupted ({progress.stop_requested})"
