@@ -202,6 +202,10 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("ocp: interrupted", file=sys.stderr)
         return EXIT_INTERRUPT
+    except BrokenPipeError:   # `ocp solve ... | head`: the results are already written
+        import os
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_OK
 
 
 if __name__ == "__main__":

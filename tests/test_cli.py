@@ -138,3 +138,15 @@ def test_infeasible_problem_exit_code(tmp_path):
     r = _ocp("solve", str(tmp_path / "c.yaml"), "--out", str(tmp_path / "out"), "--quiet")
     s = json.loads((tmp_path / "out" / "summary.json").read_text())
     assert s["status"] == "infeasible" and r.returncode == 4
+
+
+def test_closed_stdout_pipe_is_not_a_traceback(root, tmp_path):
+    """`ocp solve ... | head -1`: the reader closes the pipe early; the results are written
+    and the process ends without a BrokenPipeError traceback."""
+    import subprocess as sp
+    p = sp.Popen([sys.executable, "-m", "ocp", "solve", str(root / "configs/hager.yaml"),
+                  "--quiet", "--out", str(tmp_path)], stdout=sp.PIPE, stderr=sp.PIPE)
+    p.stdout.close()                     # nobody reads the table
+    err = p.stderr.read().decode()
+    p.wait(timeout=120)
+    assert "Traceback" not in err and (tmp_path / "summary.json").is_file()
