@@ -16,6 +16,7 @@ order, so each global matrix is one sparse product with the constant A.
 from __future__ import annotations
 
 import dataclasses
+import inspect
 from dataclasses import dataclass
 
 import casadi as ca
@@ -29,6 +30,9 @@ class IntervalDerivatives:
     jacobian: ca.Function   # z -> dG/dz (nG x nz)
     gradient: ca.Function   # z -> dq/dz (nz)
     hessian: ca.Function    # (z, mu (nG), sigma) -> hess_z(sigma q + mu . G) (nz x nz)
+
+
+NAMES = ("interval_value", "interval_jacobian", "interval_gradient", "interval_hessian")
 
 
 def interval_derivatives(interval: ca.Function) -> IntervalDerivatives:
@@ -110,21 +114,27 @@ def nlp_functions(nlp, derivatives: str = "interval", codegen: str = "auto") -> 
     required), "off"."""
     import time
 
-    from .codegen import CodegenUnavailable, compile_functions
+    from .codegen import CodegenUnavailable, compile_functions, model_hash
     if derivatives == "graph" or not nlp.parts:
         return nlp.problem, {}, {"derivatives": "graph", "codegen": "off"}
     start = time.perf_counter()
-    fns = interval_derivatives(nlp.functions["interval"])
-    info = {"derivatives": "interval", "codegen": "off"}
+    interval = nlp.functions["interval"]
+    fns, info = None, {"derivatives": "interval", "codegen": "off"}
     if codegen != "off":
+        # keyed by the interval Function and the code that differentiates it
+        key = model_hash([interval], inspect.getsource(interval_derivatives))
         try:
-            compiled, hit = compile_functions(list(dataclasses.astuple(fns)))
+            compiled, hit = compile_functions(
+                lambda: list(dataclasses.astuple(interval_derivatives(interval))),
+                list(NAMES), key)
             fns = IntervalDerivatives(*compiled)
             info["codegen"] = "cached" if hit else "compiled"
         except CodegenUnavailable as exc:
             if codegen == "on":
                 raise
             info["codegen"] = f"unavailable ({exc})"
+    if fns is None:
+        fns = interval_derivatives(interval)
     info["codegen_time_s"] = time.perf_counter() - start
     p = nlp.parts
     problem, options = assemble(p["w"], p["args"], fns, p["head"], p["tail"], p["terminal"],

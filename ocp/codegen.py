@@ -44,34 +44,42 @@ def compiler() -> str | None:
     return None
 
 
-def model_hash(functions: list[ca.Function]) -> str:
-    """A key for the compiled code of ``functions``: changes whenever their math does."""
+def model_hash(functions: list[ca.Function], salt: str = "") -> str:
+    """A key for the compiled code of ``functions`` (or of Functions derived from them by
+    code that ``salt`` identifies): changes whenever their math does."""
     h = hashlib.sha256()
     h.update(ca.__version__.encode())
     h.update(" ".join(FLAGS).encode())
+    h.update(salt.encode())
     for f in functions:
         h.update(f.name().encode())
         h.update(f.serialize().encode())
     return h.hexdigest()
 
 
-def compile_functions(functions: list[ca.Function]) -> tuple[list[ca.Function], bool]:
-    """``functions`` as compiled externals (same names, inputs and outputs) and whether the
-    library came from the cache. Raises CodegenUnavailable without a working compiler."""
+def _load(names, so: Path) -> list[ca.Function]:
+    # finite differences only so that CasADi can build (never evaluate, see ocp.assembly) the
+    # derivative Functions nlpsol creates by default
+    return [ca.external(n, str(so), {"enable_fd": True}) for n in names]
+
+
+def compile_functions(make, names: list[str], key: str) -> tuple[list[ca.Function], bool]:
+    """The Functions ``make()`` returns (named ``names``) as compiled externals, and whether
+    the library came from the cache under ``key``; on a hit ``make`` is never called (the
+    derivative Functions cost more to build and hash than to load). Raises
+    CodegenUnavailable without a working compiler."""
     cc = compiler()
     if cc is None:
         raise CodegenUnavailable("no C compiler found (set CC, or install cc/gcc/clang)")
-    key = model_hash(functions)
     so = cache_dir() / f"ocp_{key[:24]}.so"
-    hit = so.exists()
-    if not hit:
-        try:
-            _build(functions, cc, so, key)
-        except OSError as exc:   # an unwritable cache directory, a vanished compiler
-            raise CodegenUnavailable(f"cannot build in {so.parent}: {exc}") from None
-    # finite differences only so that CasADi can build (never evaluate, see ocp.assembly) the
-    # derivative Functions nlpsol creates by default
-    return [ca.external(f.name(), str(so), {"enable_fd": True}) for f in functions], hit
+    if so.exists():
+        return _load(names, so), True
+    functions = make()
+    try:
+        _build(functions, cc, so, key)
+    except OSError as exc:   # an unwritable cache directory, a vanished compiler
+        raise CodegenUnavailable(f"cannot build in {so.parent}: {exc}") from None
+    return _load(names, so), False
 
 
 def _build(functions: list, cc: str, so: Path, key: str) -> None:
