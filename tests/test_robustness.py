@@ -4,7 +4,6 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
-import textwrap
 
 import numpy as np
 import pytest
@@ -12,6 +11,8 @@ import pytest
 from ocp.errors import OcpError, Where
 from ocp.expr import Scope, compile_expr, compile_number
 from ocp.yamlio import load_text
+
+from test_bad_input import GOOD
 
 W = Where("p.yaml", 4, 7, "dynamics.v")
 
@@ -56,19 +57,6 @@ def test_billion_laughs_is_refused_quickly():
         load_text("\n".join(lines) + "\n", "bomb.yaml")
 
 
-TOY = textwrap.dedent("""\
-    name: toy
-    states:
-      x: {initial: 0, final: 1}
-    controls:
-      u: {bounds: [-2, 2]}
-    dynamics:
-      x: u
-    time: {final: 1}
-    objective: {running: "%s"}
-    """)
-
-
 def _solve(tmp_path, problem, *sets):
     (tmp_path / "p.yaml").write_text(problem)
     (tmp_path / "c.yaml").write_text("problem: p.yaml\n")
@@ -82,7 +70,7 @@ def test_nan_in_evaluation_is_a_numerical_failure(tmp_path):
     """sqrt of a negative number everywhere (x in [0, 1], cost sqrt(x - 2)) makes every
     evaluation NaN: Ipopt stops with Invalid_Number_Detected, the status says invalid_number,
     the exit code is 5, and the last iterate is saved."""
-    r = _solve(tmp_path, TOY % "sqrt(x - 2) + u^2")
+    r = _solve(tmp_path, GOOD.replace('"u^2"', '"sqrt(x - 2) + u^2"'))
     assert r.returncode == 5, r.stderr
     s = json.loads((tmp_path / "out/summary.json").read_text())
     assert s["status"] == "invalid_number" and s["success"] is False
