@@ -16,8 +16,8 @@ order, so each global matrix is one sparse product with the constant A.
 from __future__ import annotations
 
 import dataclasses
-import inspect
 from dataclasses import dataclass
+from pathlib import Path
 
 import casadi as ca
 import numpy as np
@@ -121,8 +121,8 @@ def nlp_functions(nlp, derivatives: str = "interval", codegen: str = "auto") -> 
     interval = nlp.functions["interval"]
     fns, info = None, {"derivatives": "interval", "codegen": "off"}
     if codegen != "off":
-        # keyed by the interval Function and the code that differentiates it
-        key = model_hash([interval], inspect.getsource(interval_derivatives))
+        # keyed by the interval Function and the code that differentiates it (this file)
+        key = model_hash([interval], Path(__file__).read_text())
         try:
             compiled, hit = compile_functions(
                 lambda: list(dataclasses.astuple(interval_derivatives(interval))),
