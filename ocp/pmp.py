@@ -151,7 +151,8 @@ def pmp_checks(nlp: NLP, ham: Hamiltonian, tr, cs: Costates, w, lam_g, lam_x) ->
     cols_l = (tr.x[:, 1:], u_end, cs.left_smooth, tr.t[1:].reshape(1, -1), tr.tf)
     Hx_r = np.array(ham.H.map(K - 1)(*cols_r)[2])
     Hx_l = np.array(ham.H.map(K - 1)(*cols_l)[2])
-    res = (cs.left_smooth - cs.right) / tr.h + 0.5 * (Hx_r + Hx_l)
+    res = (cs.left_smooth - cs.right) / tr.h + 0.5 * (Hx_r + Hx_l) \
+        + _path_impulses(nlp, tr, lam_g) / tr.h
     lam_scale = max(1e-12, float(np.abs(Hx).max()))
     per = np.abs(res).max(axis=0) / lam_scale
     out["costate_equation"] = _check(np.quantile(per, 0.9), 1e-2)
@@ -176,6 +177,30 @@ def pmp_checks(nlp: NLP, ham: Hamiltonian, tr, cs: Costates, w, lam_g, lam_x) ->
             warnings.append(f"the bound on state '{name}' is active at {int(active.sum())} "
                             "interior nodes: its multipliers enter the costate there (jumps)")
     return out, warnings, {"H": H, "Hu": Hu, "scale": scale}
+
+
+def _path_impulses(nlp: NLP, tr, lam_g) -> np.ndarray:
+    """Per interval, sum over its stages of pi_i^T dc/dx (X_i, U_i): the path constraints'
+    share of the costate change. With the constraints adjoined directly (H + nu^T c), the
+    costate equation is lam' = -H_x - nu^T c_x, and a stage multiplier pi_i of the NLP is the
+    integral of nu over the stage's share of the interval (Betts 2010, section 4.14), so an
+    active grip or state constraint contributes pi^T c_x / h to the residual of its interval."""
+    gi, m, sc = nlp.g_index, nlp.dae.model, nlp.scheme
+    N = nlp.N
+    out = np.zeros((m.nx, N))
+    if not gi["path"].size:
+        return out
+    path = nlp.functions["path"]
+    npth = path.size1_out(0)
+    x, u, t, tf = (ca.SX.sym(n, path.sparsity_in(i)) for i, n in
+                   enumerate(("x", "u", "t", "tf")))
+    jac = ca.Function("cx", [x, u, t, tf], [ca.jacobian(path(x, u, t, tf), x)]).map(N)
+    pi = lam_g[gi["path"]].reshape(len(sc.active) * npth, N, order="F")
+    for a, i in enumerate(sc.active):
+        J = np.array(jac(tr.X[:, i, :], tr.U[:, i, :], tr.t_stage[i].reshape(1, -1), tr.tf))
+        J = J.reshape(npth, m.nx, N, order="F")
+        out += np.einsum("pxk,pk->xk", J, pi[a * npth:(a + 1) * npth])
+    return out
 
 
 @dataclass(frozen=True)

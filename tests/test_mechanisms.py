@@ -78,3 +78,13 @@ def test_golf_swing_muscles_arcs_for_every_muscle(solve_config):
     i, j = m.control_names.index("a_wr"), m.control_names.index("a_wc")
     assert np.min(u[i] + u[j]) < 1.0 + 1e-3 and np.max(np.minimum(u[i], u[j])) < 0.05
     assert abs(r.outputs["clubhead_speed"][-1] - r.cost) < 4e-3
+
+
+def test_golf_swing_muscles_passes_every_pontryagin_check(solve_config):
+    """At its 120 intervals the muscle-driven swing passes every PMP check, the costate
+    equation included: lam' = -H_x - nu^T c_x with the grip constraint's stage multipliers as
+    the impulses of nu (measured 2.9e-3; without the c_x term its worst interval had 1.5)."""
+    r = solve_config("golf_swing_muscles")
+    checks = r.pmp.checks
+    assert all(c["pass"] for c in checks.values()), checks
+    assert checks["costate_equation"]["max"] < 2e-2
