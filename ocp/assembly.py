@@ -105,13 +105,14 @@ def assemble(w: ca.MX, args: list, fns: IntervalDerivatives, head: ca.MX, tail: 
     return nlp, options
 
 
-def nlp_functions(nlp, derivatives: str = "interval", codegen: str = "auto") -> tuple:
+def nlp_functions(nlp, derivatives: str = "interval", codegen: str = "auto",
+                  log=None) -> tuple:
     """The NLP dict, the nlpsol derivative options and a record of how they were made.
 
     ``derivatives``: "interval" (assembled from per-interval Functions, above) or "graph"
     (CasADi differentiates the whole MX graph). ``codegen``: "auto" (compile the interval
     Functions to C when a compiler works, else evaluate them as SX), "on" (compiler
-    required), "off"."""
+    required), "off". ``log(message)`` hears of a compilation before it starts."""
     import time
 
     from .codegen import CodegenUnavailable, compile_functions, model_hash
@@ -126,7 +127,9 @@ def nlp_functions(nlp, derivatives: str = "interval", codegen: str = "auto") -> 
         try:
             compiled, hit = compile_functions(
                 lambda: list(dataclasses.astuple(interval_derivatives(interval))),
-                list(NAMES), key)
+                list(NAMES), key,
+                None if log is None else lambda so: log(
+                    f"compiling the interval derivatives to C (once per model, cached as {so})"))
             fns = IntervalDerivatives(*compiled)
             info["codegen"] = "cached" if hit else "compiled"
         except CodegenUnavailable as exc:

@@ -63,17 +63,21 @@ def _load(names, so: Path) -> list[ca.Function]:
     return [ca.external(n, str(so), {"enable_fd": True}) for n in names]
 
 
-def compile_functions(make, names: list[str], key: str) -> tuple[list[ca.Function], bool]:
+def compile_functions(make, names: list[str], key: str,
+                      on_compile=None) -> tuple[list[ca.Function], bool]:
     """The Functions ``make()`` returns (named ``names``) as compiled externals, and whether
     the library came from the cache under ``key``; on a hit ``make`` is never called (the
     derivative Functions cost more to build and hash than to load). Raises
-    CodegenUnavailable without a working compiler."""
+    CodegenUnavailable without a working compiler. ``on_compile(path)`` is called before a
+    compilation (it can take tens of seconds for a large mechanism)."""
     cc = compiler()
     if cc is None:
         raise CodegenUnavailable("no C compiler found (set CC, or install cc/gcc/clang)")
     so = cache_dir() / f"ocp_{key[:24]}.so"
     if so.exists():
         return _load(names, so), True
+    if on_compile is not None:
+        on_compile(so)
     functions = make()
     try:
         _build(functions, cc, so, key)

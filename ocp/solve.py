@@ -342,8 +342,9 @@ def solve_nlp(comp: Compiled, w0, lbx, ubx, quiet: bool = False,
     opts["iteration_callback"] = progress
     previous = _install_stop_handlers(progress)
     try:
-        problem, derivative_opts, derivatives = nlp_functions(nlp, config.derivatives,
-                                                              config.codegen)
+        problem, derivative_opts, derivatives = nlp_functions(
+            nlp, config.derivatives, config.codegen,
+            None if quiet else lambda msg: print(f"ocp: {msg}", file=sys.stderr, flush=True))
     except CodegenUnavailable as exc:
         raise OcpError(f"solver.codegen is on but {exc}", file=config.file,
                        key="solver.codegen") from None
