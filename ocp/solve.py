@@ -340,7 +340,6 @@ def solve_nlp(comp: Compiled, w0, lbx, ubx, quiet: bool = False,
     progress = Progress(nlp.w0.size, nlp.lbg.size, nlp.lbg, nlp.ubg, comp.model.sense,
                         quiet=quiet or verbose)
     opts["iteration_callback"] = progress
-    previous = _install_stop_handlers(progress)
     try:
         problem, derivative_opts, derivatives = nlp_functions(
             nlp, config.derivatives, config.codegen,
@@ -355,6 +354,7 @@ def solve_nlp(comp: Compiled, w0, lbx, ubx, quiet: bool = False,
         raise OcpError(f"Ipopt rejected the options {config.ipopt}: {detail}",
                        file=config.file, key="solver.ipopt") from None
     comp = Compiled(comp.config, comp.model, nlp, comp.build_time_s + time.perf_counter() - start)
+    previous = _install_stop_handlers(progress)   # from here on, a signal stops Ipopt
     start = time.perf_counter()
     try:
         sol = solver(x0=w0, lbx=lbx, ubx=ubx, lbg=nlp.lbg, ubg=nlp.ubg, **duals)
