@@ -9,8 +9,8 @@ in the switching times, so the default tolerance leaves them undetermined at the
 A trapezoidal first solve is refined with Hermite-Simpson: with a second-order scheme the
 discretisation error, not the cost, decides where a flat junction lands.
 Measured: bang-bang and constant singular arcs exact (1e-9); catalyst mixing t1, t2 to 5e-6
-between meshes and of the published values; Goddard t1 = 0.0235097, t2 = 0.0726724 (published
-0.02351, 0.07268), 400 and 800 intervals agreeing to 1e-7.
+between meshes and of the published values; Goddard t1 = 0.0235098, t2 = 0.0726711 (published
+0.02351, 0.07268) at 400 refined intervals, 800 agreeing to 3.4e-7.
 """
 from __future__ import annotations
 
@@ -78,7 +78,7 @@ def refine_structure(result: Result, intervals: int | None = None,
     start = time.perf_counter()
     # the cost is flat in a switching time, so the phase meshes' discretisation error is
     # what pins it: trapezoidal (order 2) let Goddard's t1 slide to 0.012 (true 0.0235)
-    # with the singular phase's control on its bound; Hermite-Simpson pins it to 1e-7
+    # with the singular phase's control on its bound; Hermite-Simpson pins it to 3e-7
     sch = nlp0.scheme if nlp0.scheme.exact_degree >= 3 else scheme("hermite-simpson")
     nlp = transcribe(nlp0.dae, sch, 0, "piecewise-constant",
                      tuple((n, p["end"] - p["start"]) for n, p in zip(counts, phases)))
