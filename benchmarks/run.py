@@ -6,7 +6,9 @@
                              [--out benchmarks/results]
 
 Every measurement is a whole fresh process (import, build, solve; one thread), and the
-variants are interleaved within each repeat. Per run: build time (YAML -> NLP and solver, or
+variants are interleaved within each repeat. Modules load from bytecode, as an installed
+package does (the sources are byte-compiled first; PYTHONDONTWRITEBYTECODE is dropped for
+the children: compiling our modules from source would add about 30 ms to every process). Per run: build time (YAML -> NLP and solver, or
 the hand building), solve time, iterations, cost, peak memory (the child's max RSS), and the
 split of the solve between CasADi function evaluations and Ipopt itself (solver.stats()).
 Variants:
@@ -88,6 +90,7 @@ def measure(variant: str, name: str, N: int, cache: str, timeout: float) -> dict
     """Run one child process; its whole wall time and peak memory, with its own record."""
     env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
            "OCP_CACHE_DIR": cache}
+    env.pop("PYTHONDONTWRITEBYTECODE", None)   # as installed: modules load from bytecode
     if variant == "ours_cold":
         env["OCP_CACHE_DIR"] = tempfile.mkdtemp(prefix="ocp-cold-")
     t0 = time.perf_counter()
@@ -216,6 +219,9 @@ def main(argv=None) -> int:
         print(json.dumps(child(args.child[0], args.child[1], int(args.child[2]))))
         return 0
     cache = tempfile.mkdtemp(prefix="ocp-bench-cache-")
+    import compileall   # an installed package has its bytecode; so does the checkout here
+    for d in ("ocp", "benchmarks"):
+        compileall.compile_dir(ROOT / d, quiet=1)
     results: dict = {}
     for name in args.problems:
         results[name] = {}

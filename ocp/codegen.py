@@ -11,9 +11,6 @@ from __future__ import annotations
 
 import hashlib
 import os
-import shutil
-import subprocess
-import tempfile
 from pathlib import Path
 
 import casadi as ca
@@ -37,6 +34,7 @@ def cache_dir() -> Path:
 
 def compiler() -> str | None:
     """The C compiler to use: $CC, else cc, gcc or clang on the PATH."""
+    import shutil
     for name in filter(None, (os.environ.get("CC"), "cc", "gcc", "clang")):
         path = shutil.which(name)
         if path:
@@ -69,13 +67,14 @@ def compile_functions(make, names: list[str], key: str,
     the library came from the cache under ``key``; on a hit ``make`` is never called (the
     derivative Functions cost more to build and hash than to load). Raises
     CodegenUnavailable without a working compiler. ``on_compile(path)`` is called before a
-    compilation (it can take tens of seconds for a large mechanism)."""
-    cc = compiler()
-    if cc is None:
-        raise CodegenUnavailable("no C compiler found (set CC, or install cc/gcc/clang)")
+    compilation (it can take tens of seconds for a large mechanism). A cached library is
+    used even when no compiler is installed any more."""
     so = cache_dir() / f"ocp_{key[:24]}.so"
     if so.exists():
         return _load(names, so), True
+    cc = compiler()
+    if cc is None:
+        raise CodegenUnavailable("no C compiler found (set CC, or install cc/gcc/clang)")
     if on_compile is not None:
         on_compile(so)
     functions = make()
@@ -88,6 +87,8 @@ def compile_functions(make, names: list[str], key: str,
 
 def _build(functions: list, cc: str, so: Path, key: str) -> None:
     """Generate, compile and atomically place the library ``so``."""
+    import subprocess
+    import tempfile
     so.parent.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(dir=so.parent) as tmp:
         cg = ca.CodeGenerator(f"ocp_{key[:24]}.c", {"with_header": False})

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import ast
 import math
+import warnings
 from dataclasses import dataclass
 from typing import Callable, Mapping
 
@@ -70,7 +71,9 @@ def _parse(text, where: Where, mode="eval") -> ast.AST:
         raise where.error("empty expression")
     src = text.replace("^", "**")
     try:
-        return ast.parse(src.strip(), mode="eval")
+        with warnings.catch_warnings():  # '1if x' etc.: an error, not a warning on stderr
+            warnings.simplefilter("error", SyntaxWarning)
+            return ast.parse(src.strip(), mode="eval")
     except SyntaxError as exc:
         raise where.error(f"syntax error in '{_short(text)}' at character {exc.offset}: "
                           f"{exc.msg}") from None

@@ -4,21 +4,24 @@ from __future__ import annotations
 import sys
 import time
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import casadi as ca
 import numpy as np
 
 from .assembly import nlp_functions
 from .codegen import CodegenUnavailable
-from .analysis import Checks, Trajectory, checks, evaluate_outputs, extract, multipliers_at_nodes
-from .forces import ForceReport, force_report
-from .pmp import PMPReport, pmp_report
 from .collocation import scheme
 from .config import Config
 from .dae import build_dae
 from .errors import OcpError, SolveFailed
 from .model import Model, compile_model
 from .transcription import NLP, resolve_controls, transcribe
+
+if TYPE_CHECKING:  # the analysis modules load after the solve, when a result is built
+    from .analysis import Checks, Trajectory
+    from .forces import ForceReport
+    from .pmp import PMPReport
 
 STATUS_WORDS = {
     "Solve_Succeeded": "optimal",
@@ -227,6 +230,7 @@ def _restore_handlers(previous):
 
 
 def _certificate(nlp, tr, w, sol) -> PMPReport | None:
+    from .pmp import pmp_report
     try:
         return pmp_report(nlp, tr, w, np.array(sol["lam_g"]).ravel(),
                           np.array(sol["lam_x"]).ravel())
@@ -373,6 +377,8 @@ def solve_nlp(comp: Compiled, w0, lbx, ubx, quiet: bool = False,
         status = f"interrupted ({progress.stop_requested})"
     w = np.array(sol["x"]).ravel()
     g = np.array(sol["g"]).ravel()
+    from .analysis import checks, evaluate_outputs, extract, multipliers_at_nodes
+    from .forces import force_report
     tr = extract(nlp, w)
     m = comp.model
     return Result(

@@ -18,7 +18,10 @@ MAX_NODES = 200_000
 MAX_DEPTH = 200
 
 
-class Loader(yaml.SafeLoader):
+_SafeLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's parser: ~10x faster
+
+
+class Loader(_SafeLoader):
     """SafeLoader that also reads YAML 1.2 floats such as 1e-8 (YAML 1.1 wants 1.0e-8)."""
 
 
