@@ -283,7 +283,11 @@ def compile_config(config: Config, mesh=None, dae=None) -> Compiled:
 
 def ipopt_options(config: Config, quiet: bool) -> dict:
     """nlpsol options: the config's Ipopt options over project defaults."""
-    ipopt = {"tol": 1e-8, "max_iter": 3000, "sb": "yes", "print_level": 0 if quiet else 5}
+    ipopt = {"tol": 1e-8, "max_iter": 3000, "sb": "yes", "print_level": 0 if quiet else 5,
+             # MUMPS pivot threshold, by measurement (benchmarks/RESULTS.md): Ipopt's 1e-6
+             # lets iterative refinement fail on long meshes, and each failure costs another
+             # factorisation (golf swing, 400 intervals: 456 -> 159 iterations)
+             "mumps_pivtol": 1e-4}
     if config.max_wall_time is not None:
         ipopt["max_wall_time"] = float(config.max_wall_time)
     ipopt.update(config.ipopt)

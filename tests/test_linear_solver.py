@@ -1,0 +1,43 @@
+"""The linear-algebra defaults chosen by measurement (benchmarks/RESULTS.md)."""
+import pytest
+
+import ocp
+from ocp.solve import ipopt_options
+
+
+def _golf(pivtol=None):
+    sets = ["transcription.intervals=240"]
+    if pivtol is not None:
+        sets.append(f"solver.ipopt.mumps_pivtol={pivtol}")
+    return ocp.load_config("configs/golf_swing.yaml", sets).solve(quiet=True)
+
+
+def test_project_default_pivot_threshold_and_override(root, monkeypatch):
+    """mumps_pivtol defaults to 1e-4, and solver.ipopt still overrides it."""
+    monkeypatch.chdir(root)
+    assert ipopt_options(ocp.load_config("configs/hager.yaml"), True)["ipopt"][
+        "mumps_pivtol"] == 1e-4
+    cfg = ocp.load_config("configs/hager.yaml", ["solver.ipopt.mumps_pivtol=1e-6"])
+    assert ipopt_options(cfg, True)["ipopt"]["mumps_pivtol"] == 1e-6
+
+
+def test_golf_swing_on_a_long_mesh_converges_in_few_iterations(root, monkeypatch):
+    """Golf swing, Hermite-Simpson with 240 intervals. With MUMPS pivot threshold 1e-6
+    (Ipopt's default) iterative refinement of the KKT solves fails at many iterations and
+    Ipopt takes 320 iterations (873 factorisations, measured); with the project's 1e-4 it
+    takes 103 (149 factorisations). Asserted: <= 130 iterations, on the 59.92 m/s optimum
+    that a cold start reaches at this mesh (the 120-interval config finds 61.65 m/s)."""
+    monkeypatch.chdir(root)
+    r = _golf()
+    assert r.success and r.iterations <= 130
+    assert abs(r.cost - 59.9247) < 1e-3
+
+
+@pytest.mark.slow
+def test_golf_swing_with_ipopts_pivot_threshold_needs_many_more_iterations(root, monkeypatch):
+    """The counterpart of the test above: with mumps_pivtol 1e-6 the same solve needs more
+    than twice the iterations (320 measured), at the same optimum."""
+    monkeypatch.chdir(root)
+    r = _golf(1e-6)
+    assert r.success and r.iterations > 2 * 103
+    assert abs(r.cost - 59.9247) < 1e-3
