@@ -16,6 +16,7 @@ Variants:
   ours_cold   the same with an empty cache (the compilation paid once per model), 1 repeat
   ours_sx     derivatives assembled per interval, evaluated as SX (solver.codegen: off)
   ours_graph  CasADi's AD of the whole MX graph (solver.derivatives: graph)
+  ours_unscaled  as ours, without the variable and defect scaling (solver.scaling: none)
   hand_sx     hand-written, everything inlined in SX (benchmarks/handwritten.py)
   hand_mx     hand-written, an SX interval Function mapped in an MX graph
 All use Hermite-Simpson with node and midpoint controls (our configs are forced to
@@ -38,7 +39,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 PROBLEMS = ["cart_pole", "goddard", "four_bar", "golf_swing"]
-VARIANTS = ["ours", "ours_cold", "ours_sx", "ours_graph", "hand_sx", "hand_mx"]
+VARIANTS = ["ours", "ours_cold", "ours_sx", "ours_graph", "ours_unscaled", "hand_sx", "hand_mx"]
 HAND = {"hand_sx": "sx", "hand_mx": "mx"}
 
 
@@ -69,16 +70,23 @@ def child(variant: str, name: str, N: int) -> dict:
         sets = [f"transcription.intervals={N}", "transcription.method=hermite-simpson",
                 "transcription.controls=node"]
         sets += {"ours_sx": ["solver.codegen=off"],
-                 "ours_graph": ["solver.derivatives=graph"]}.get(variant, [])
+                 "ours_graph": ["solver.derivatives=graph"],
+                 "ours_unscaled": ["solver.scaling=none"]}.get(variant, [])
         cfg = ocp.load_config(ROOT / "configs" / f"{name}.yaml", sets)
         nlp = compile_config(cfg).nlp
+        from ocp.scaling import make_scaling, scale_problem
         prob, dopts, _ = nlp_functions(nlp, cfg.derivatives, cfg.codegen)
+        scaling = make_scaling(nlp, cfg.scaling)
+        prob, dopts = scale_problem(prob, dopts, scaling)
         solver = ca.nlpsol("s", "ipopt", prob, {**ipopt_options(cfg, True), **dopts})
         lbx, ubx, lbg, ubg, x0 = nlp.lbx, nlp.ubx, nlp.lbg, nlp.ubg, nlp.w0
         sense = nlp.dae.model.sense
     build = time.perf_counter() - t0
     t0 = time.perf_counter()
-    sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+    if variant in HAND:
+        sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+    else:
+        sol = scaling.solution(solver(**scaling.solver_inputs(x0, lbx, ubx, lbg, ubg)))
     solve = time.perf_counter() - t0
     st = solver.stats()
     return {"build_s": build, "solve_s": solve, "iterations": int(st["iter_count"]),
@@ -202,6 +210,7 @@ def _plot(results: dict, path: Path, variants: list) -> None:
     axes[0][0].legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
+    plt.close(fig)
 
 
 def main(argv=None) -> int:

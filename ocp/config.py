@@ -19,9 +19,10 @@ MESH_REFINEMENT_KEYS = ("tolerance", "max_iterations", "max_intervals")
 TRANSCRIPTION_KEYS = ("method", "intervals", "degree", "controls")
 CONTROL_MODES = ("auto", "node", "piecewise-constant")
 CONSTRAINT_KEYS = ("method", "alpha", "beta", "enforce")
-SOLVER_KEYS = ("ipopt", "max_wall_time", "derivatives", "codegen")
+SOLVER_KEYS = ("ipopt", "max_wall_time", "derivatives", "codegen", "scaling")
 DERIVATIVES = ("interval", "graph")
 CODEGEN = ("auto", "on", "off")
+SCALING = ("bounds", "none")
 EXPECT_KEYS = ("cost", "rtol", "atol", "source")
 
 
@@ -58,6 +59,7 @@ class Config:
     mesh_refinement: dict | None = None   # {tolerance, max_iterations, max_intervals}
     derivatives: str = "interval"   # NLP derivatives: per-interval assembly or MX graph AD
     codegen: str = "auto"           # compile the interval Functions to C: auto | on | off
+    scaling: str = "bounds"         # NLP variable/defect scaling: bounds | none (ocp.scaling)
 
     def solve(self, quiet: bool = False, strict: bool = False):
         """Compile and solve; returns a :class:`ocp.solve.Result` (see :func:`ocp.solve.solve`)."""
@@ -128,7 +130,7 @@ def parse_config(root: View, overrides=()) -> Config:
             beta=v["beta"].number() if v.has("beta") else (gain if gain is not None
                                                               else co.beta),
             enforce=enforce)
-    ipopt, wall, derivatives, codegen = {}, None, "interval", "auto"
+    ipopt, wall, derivatives, codegen, scaling = {}, None, "interval", "auto", "bounds"
     if root.has("solver"):
         v = root["solver"].mapping(SOLVER_KEYS)
         if v.has("ipopt"):
@@ -147,6 +149,8 @@ def parse_config(root: View, overrides=()) -> Config:
             cv = v["codegen"]
             codegen = {True: "on", False: "off"}.get(cv.value) if isinstance(cv.value, bool) \
                 else cv.text(CODEGEN)
+        if v.has("scaling"):
+            scaling = v["scaling"].text(SCALING)
     output = Path(root["output"].text() if root.has("output") else f"results/{problem.name}")
     expect = None
     if root.has("expect"):
@@ -167,7 +171,7 @@ def parse_config(root: View, overrides=()) -> Config:
                   "max_intervals": v["max_intervals"].integer(1)
                   if v.has("max_intervals") else 5000}
     return Config(root.tree.file, problem, tr, co, ipopt, wall, output, expect, tuple(overrides),
-                  refine, derivatives, codegen)
+                  refine, derivatives, codegen, scaling)
 
 
 def load_config(path: str | Path, overrides=()) -> Config:

@@ -75,11 +75,23 @@ def project_onto_invariants(dae: "DAE", X: np.ndarray, iters: int = 30) -> np.nd
         if np.abs(Phi).max() < 1e-12:
             break
         J = np.transpose(Jc.reshape(c, n, X.shape[1], order="F"), (2, 0, 1))  # (K, c, n)
-        X[:n] -= (np.linalg.pinv(J) @ Phi.T[..., None])[..., 0].T
+        X[:n] -= _min_norm_step(J, Phi.T[..., None])
     Jc = np.array(f(X[:n])[1])
     J = np.transpose(Jc.reshape(c, n, X.shape[1], order="F"), (2, 0, 1))
-    X[n:2 * n] -= (np.linalg.pinv(J) @ (J @ X[n:2 * n].T[..., None]))[..., 0].T
+    X[n:2 * n] -= _min_norm_step(J, J @ X[n:2 * n].T[..., None])
     return X
+
+
+def _min_norm_step(J: np.ndarray, r: np.ndarray) -> np.ndarray:
+    """J^+ r for a stack of (c, n) matrices J and (c, 1) residuals r, as an (n, K) array:
+    J^T (J J^T)^-1 r when every J has full row rank (batched c x c solves), else the SVD."""
+    try:
+        step = np.swapaxes(J, 1, 2) @ np.linalg.solve(J @ np.swapaxes(J, 1, 2), r)
+        if np.all(np.isfinite(step)):
+            return step[..., 0].T
+    except np.linalg.LinAlgError:
+        pass
+    return (np.linalg.pinv(J) @ r)[..., 0].T
 
 
 def solve_constrained_accelerations(M, Jc, force, bias):

@@ -13,11 +13,12 @@ class Progress(ca.Callback):
     """CasADi iteration callback (``nlpsol`` option ``iteration_callback``)."""
 
     def __init__(self, nx: int, ng: int, lbg, ubg, sense: float, stream=None, every_s=2.0,
-                 quiet: bool = False):
+                 quiet: bool = False, g_scale=None):
         ca.Callback.__init__(self)
         self.quiet, self.stop_requested = quiet, None   # set by a signal handler
         self.nx, self.ng = nx, ng
         self.lbg, self.ubg, self.sense = np.asarray(lbg), np.asarray(ubg), sense
+        self.g_scale = 1.0 if g_scale is None else np.asarray(g_scale)  # g seen = g_scale * g
         self.stream = stream or sys.stderr
         self.tty = hasattr(self.stream, "isatty") and self.stream.isatty()
         self.every_s, self.start, self.last, self.iter = every_s, time.perf_counter(), -1e9, 0
@@ -51,7 +52,7 @@ class Progress(ca.Callback):
         if self.quiet:
             self.iter += 1
             return [0]
-        g = np.array(arg[1]).ravel() if self.ng else np.zeros(0)
+        g = np.array(arg[1]).ravel() / self.g_scale if self.ng else np.zeros(0)
         viol = float(np.maximum(self.lbg - g, g - self.ubg).max(initial=0.0))
         f = float(arg[ca.nlpsol_out().index("f")]) * self.sense
         now = time.perf_counter()

@@ -96,7 +96,8 @@ def config_schema() -> dict:
             "ipopt": {"type": "object",
                       "additionalProperties": {"type": ["number", "string", "boolean"]}},
             "max_wall_time": num, "derivatives": {"enum": list(C.DERIVATIVES)},
-            "codegen": {"enum": [*C.CODEGEN, True, False]}}),
+            "codegen": {"enum": [*C.CODEGEN, True, False]},
+            "scaling": {"enum": list(C.SCALING)}}),
         "mesh_refinement": _obj(C.MESH_REFINEMENT_KEYS, ("tolerance",), {
             "tolerance": {"type": "number", "exclusiveMinimum": 0},
             "max_iterations": {"type": "integer", "minimum": 0},

@@ -345,8 +345,10 @@ def solve_nlp(comp: Compiled, w0, lbx, ubx, quiet: bool = False,
         else:
             opts["ipopt"] = {**IPOPT_PRIMAL_WARM, **opts["ipopt"]}
     from .progress import Progress
+    from .scaling import make_scaling, scale_problem
+    scaling = make_scaling(nlp, config.scaling)
     progress = Progress(nlp.w0.size, nlp.lbg.size, nlp.lbg, nlp.ubg, comp.model.sense,
-                        quiet=quiet or verbose)
+                        quiet=quiet or verbose, g_scale=scaling.S)
     opts["iteration_callback"] = progress
     try:
         problem, derivative_opts, derivatives = nlp_functions(
@@ -355,6 +357,8 @@ def solve_nlp(comp: Compiled, w0, lbx, ubx, quiet: bool = False,
     except CodegenUnavailable as exc:
         raise OcpError(f"solver.codegen is on but {exc}", file=config.file,
                        key="solver.codegen") from None
+    problem, derivative_opts = scale_problem(problem, derivative_opts, scaling)
+    derivatives = {**derivatives, "scaling": config.scaling}
     try:
         solver = ca.nlpsol("ocp", "ipopt", problem, {**opts, **derivative_opts})
     except RuntimeError as exc:  # an unknown or mistyped Ipopt option
@@ -365,7 +369,8 @@ def solve_nlp(comp: Compiled, w0, lbx, ubx, quiet: bool = False,
     previous = _install_stop_handlers(progress)   # from here on, a signal stops Ipopt
     start = time.perf_counter()
     try:
-        sol = solver(x0=w0, lbx=lbx, ubx=ubx, lbg=nlp.lbg, ubg=nlp.ubg, **duals)
+        sol = scaling.solution(solver(**scaling.solver_inputs(w0, lbx, ubx, nlp.lbg, nlp.ubg,
+                                                              **duals)))
     finally:
         _restore_handlers(previous)
     solve_time = time.perf_counter() - start
