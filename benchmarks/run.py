@@ -12,11 +12,13 @@ the children: compiling our modules from source would add about 30 ms to every p
 the hand building), solve time, iterations, cost, peak memory (the child's max RSS), and the
 split of the solve between CasADi function evaluations and Ipopt itself (solver.stats()).
 Variants:
-  ours        `ocp` as shipped: derivatives assembled per interval, compiled C (warm cache)
+  ours        `ocp` as shipped, with the config's own options: derivatives assembled per
+              interval, compiled C (warm cache)
   ours_cold   the same with an empty cache (the compilation paid once per model), 1 repeat
   ours_sx     derivatives assembled per interval, evaluated as SX (solver.codegen: off)
   ours_graph  CasADi's AD of the whole MX graph (solver.derivatives: graph)
-  ours_unscaled  as ours, without the variable and defect scaling (solver.scaling: none)
+  ours_scaled    as ours, with solver.scaling: bounds (variables and defects scaled)
+  ours_unscaled  as ours, with solver.scaling: none (the golf_swing config scales)
   hand_sx     hand-written, everything inlined in SX (benchmarks/handwritten.py)
   hand_mx     hand-written, an SX interval Function mapped in an MX graph
 All use Hermite-Simpson with node and midpoint controls (our configs are forced to
@@ -39,7 +41,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 PROBLEMS = ["cart_pole", "goddard", "four_bar", "golf_swing"]
-VARIANTS = ["ours", "ours_cold", "ours_sx", "ours_graph", "ours_unscaled", "hand_sx", "hand_mx"]
+VARIANTS = ["ours", "ours_cold", "ours_sx", "ours_graph", "ours_scaled", "ours_unscaled",
+            "hand_sx", "hand_mx"]
 HAND = {"hand_sx": "sx", "hand_mx": "mx"}
 
 
@@ -71,6 +74,7 @@ def child(variant: str, name: str, N: int) -> dict:
                 "transcription.controls=node"]
         sets += {"ours_sx": ["solver.codegen=off"],
                  "ours_graph": ["solver.derivatives=graph"],
+                 "ours_scaled": ["solver.scaling=bounds"],
                  "ours_unscaled": ["solver.scaling=none"]}.get(variant, [])
         cfg = ocp.load_config(ROOT / "configs" / f"{name}.yaml", sets)
         nlp = compile_config(cfg).nlp

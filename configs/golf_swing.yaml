@@ -3,6 +3,9 @@ problem: ../problems/golf_swing.yaml
 # loop-closure drift between the nodes below 1e-6 m.
 transcription: {method: hermite-simpson, intervals: 120, controls: piecewise-constant}
 constraints: {method: baumgarte, alpha: 20, beta: 20, enforce: all}
+# Scaling the states, torques and defects from their bounds cuts Ipopt's iterations here
+# (95 -> 72 at 120 intervals; with node controls 154 -> 71 at 50, 174 -> 104 at 200).
+solver: {scaling: bounds}
 output: results/golf_swing
 expect:
   cost: 61.6537

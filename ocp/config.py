@@ -22,7 +22,7 @@ CONSTRAINT_KEYS = ("method", "alpha", "beta", "enforce")
 SOLVER_KEYS = ("ipopt", "max_wall_time", "derivatives", "codegen", "scaling")
 DERIVATIVES = ("interval", "graph")
 CODEGEN = ("auto", "on", "off")
-SCALING = ("bounds", "none")
+SCALING = ("none", "bounds")
 EXPECT_KEYS = ("cost", "rtol", "atol", "source")
 
 
@@ -59,7 +59,7 @@ class Config:
     mesh_refinement: dict | None = None   # {tolerance, max_iterations, max_intervals}
     derivatives: str = "interval"   # NLP derivatives: per-interval assembly or MX graph AD
     codegen: str = "auto"           # compile the interval Functions to C: auto | on | off
-    scaling: str = "bounds"         # NLP variable/defect scaling: bounds | none (ocp.scaling)
+    scaling: str = "none"           # NLP variable/defect scaling: none | bounds (ocp.scaling)
 
     def solve(self, quiet: bool = False, strict: bool = False):
         """Compile and solve; returns a :class:`ocp.solve.Result` (see :func:`ocp.solve.solve`)."""
@@ -130,7 +130,7 @@ def parse_config(root: View, overrides=()) -> Config:
             beta=v["beta"].number() if v.has("beta") else (gain if gain is not None
                                                               else co.beta),
             enforce=enforce)
-    ipopt, wall, derivatives, codegen, scaling = {}, None, "interval", "auto", "bounds"
+    ipopt, wall, derivatives, codegen, scaling = {}, None, "interval", "auto", "none"
     if root.has("solver"):
         v = root["solver"].mapping(SOLVER_KEYS)
         if v.has("ipopt"):

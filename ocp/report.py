@@ -53,7 +53,9 @@ def _derivatives_line(t: dict) -> str:
         return "-"
     where = {"compiled": "compiled C (now)", "cached": "compiled C (cache)",
              "off": "SX"}.get(t.get("codegen"), t.get("codegen", "?"))
-    return (f"{t.get('derivatives')} ({where}); evaluations "
+    scaled = {"bounds": "; scaled from the bounds", "none": "; unscaled"}.get(
+        t.get("scaling"), "")
+    return (f"{t.get('derivatives')} ({where}){scaled}; evaluations "
             f"{100 * t.get('evaluation_fraction', 0):.0f}% of the solve")
 
 

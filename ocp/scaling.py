@@ -17,8 +17,6 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-METHODS = ("bounds", "none")
-
 
 @dataclass(frozen=True)
 class Scaling:
