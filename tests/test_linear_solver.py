@@ -44,7 +44,7 @@ def test_golf_swing_with_ipopts_pivot_threshold_needs_many_more_iterations(root,
 
 
 def test_scaling_from_bounds_keeps_the_long_mesh_on_the_coarse_mesh_optimum(root, monkeypatch):
-    """Golf swing at 240 intervals with solver.scaling: bounds (as its config sets): the states,
+    """Golf swing at 240 intervals with solver.scaling: bounds (as its config sets): states,
     controls and defects scaled to order one, Ipopt converges in 95 iterations (measured) to
     the 61.66 m/s optimum that the 120-interval config finds (unscaled it lands on 59.92 m/s,
     test above). Asserted: <= 110 iterations, cost within 1e-3 of 61.6592, and the
