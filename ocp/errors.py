@@ -1,7 +1,6 @@
 """The project's one error type: a ValueError that says where (file, line, key path), what and how to fix."""
 from __future__ import annotations
 
-import difflib
 from dataclasses import dataclass
 
 
@@ -34,6 +33,7 @@ class SolveFailed(RuntimeError):
 
 def did_you_mean(word: str, options) -> str | None:
     """A 'did you mean ...' hint for a misspelt key or name, or None."""
+    import difflib
     close = difflib.get_close_matches(str(word), [str(o) for o in options], n=1, cutoff=0.6)
     return f"did you mean '{close[0]}'?" if close else None
 

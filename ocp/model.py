@@ -14,7 +14,6 @@ import numpy as np
 from functools import partial
 
 from .errors import OcpError
-from .multibody import build_kinematics
 from .expr import Relation, Scope, compile_expr, compile_number, compile_relation
 from .mechanics import Mechanics
 from .model_mechanics import depends_only_on, compile_mechanics, kinematic
@@ -186,6 +185,7 @@ def compile_model(spec: ProblemSpec) -> Model:
 
     kin = kinematic_fn = None
     if mspec and mspec.multibody is not None:
+        from .multibody import build_kinematics
         kin = build_kinematics(mspec.multibody, xs,
                                lambda e: compile_number(e.text, _numbers(params), e.where))
         kinematic_fn = partial(kinematic, kin)

@@ -11,7 +11,6 @@ from .errors import OcpError, did_you_mean
 from .expr import smooth_norm
 from .mechanics import (Mechanics, build_mechanics, check_quadratic, check_symmetric,
                         mass_matrix_from_energy)
-from .multibody_spec import constraint_names
 from .spec import Expr, ProblemSpec
 
 
@@ -101,6 +100,7 @@ def _compile_bodies(m, q, qd, u, compile_in, kin) -> Mechanics:
         if not depends_only_on(extra, q):
             raise m.potential_energy.where.error("potential_energy may depend on the coordinates only")
         V = V + extra
+    from .multibody_spec import constraint_names
     Phi, names = [], []
     for j in mb.constraint_joints:
         Phi += kin.joint_constraints(j)

@@ -8,12 +8,14 @@ from __future__ import annotations
 import keyword
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from .errors import Where, did_you_mean
 from .expr import RESERVED
-from .multibody_spec import MultibodySpec, constraint_names, parse_multibody
 from .yamlio import View, load_file, load_text
+
+if TYPE_CHECKING:   # the bodies form loads its parser only when a problem uses it
+    from .multibody_spec import MultibodySpec
 
 PROBLEM_KEYS = ("name", "source", "description", "parameters", "definitions", "states",
                 "controls", "dynamics", "mechanics", "time", "path_constraints",
@@ -274,6 +276,7 @@ def _xy(v: View, what: str) -> tuple[Expr, Expr]:
 
 
 def _bodies_mechanics(v: View) -> MechanicsSpec:
+    from .multibody_spec import constraint_names, parse_multibody
     for k in ("kinetic_energy", "mass_matrix"):
         if v.has(k):
             raise v[k].error(f"'{k}' is derived from the bodies; remove it")
