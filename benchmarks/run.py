@@ -21,6 +21,8 @@ Variants:
   ours_unscaled  as ours, with solver.scaling: none (the golf_swing config scales)
   hand_sx     hand-written, everything inlined in SX (benchmarks/handwritten.py)
   hand_mx     hand-written, an SX interval Function mapped in an MX graph
+  hand_mx_pivtol  hand_mx with our default mumps_pivtol 1e-4 (the hand forms use Ipopt's
+              defaults otherwise)
 All use Hermite-Simpson with node and midpoint controls (our configs are forced to
 transcription.controls=node to match), exact Hessian, Ipopt tol 1e-8. Writes results.md
 (medians, ratio of our total to the best hand-written variant per size, log-log scaling
@@ -42,8 +44,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 PROBLEMS = ["cart_pole", "goddard", "four_bar", "golf_swing"]
 VARIANTS = ["ours", "ours_cold", "ours_sx", "ours_graph", "ours_scaled", "ours_unscaled",
-            "hand_sx", "hand_mx"]
-HAND = {"hand_sx": "sx", "hand_mx": "mx"}
+            "hand_sx", "hand_mx", "hand_mx_pivtol"]
+HAND = {"hand_sx": "sx", "hand_mx": "mx", "hand_mx_pivtol": "mx"}
 
 
 def _stats_split(stats: dict, solve: float) -> dict:
@@ -60,9 +62,10 @@ def child(variant: str, name: str, N: int) -> dict:
         p = handwritten.PROBLEMS[name]()
         t0 = time.perf_counter()
         prob, lbx, ubx, lbg, ubg, x0 = handwritten.build(p, N, HAND[variant])
-        solver = ca.nlpsol("s", "ipopt", prob, {"ipopt": {"tol": 1e-8, "print_level": 0,
-                                                          "sb": "yes", "max_iter": 3000},
-                                                "print_time": False})
+        ipopt = {"tol": 1e-8, "print_level": 0, "sb": "yes", "max_iter": 3000}
+        if variant == "hand_mx_pivtol":   # our MUMPS pivot threshold, for comparison
+            ipopt["mumps_pivtol"] = 1e-4
+        solver = ca.nlpsol("s", "ipopt", prob, {"ipopt": ipopt, "print_time": False})
         sense = p["sense"]
     else:
         sys.path.insert(0, str(ROOT))
