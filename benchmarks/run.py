@@ -203,6 +203,7 @@ def _plot(results: dict, path: Path, variants: list) -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
     fig, axes = plt.subplots(1, len(results), figsize=(4.2 * len(results), 3.8), squeeze=False)
     for ax, (name, by_n) in zip(axes[0], results.items()):
         for v in variants:
@@ -211,6 +212,9 @@ def _plot(results: dict, path: Path, variants: list) -> None:
                 ax.loglog(Ns, [_median(by_n[N][v], "build_s") + _median(by_n[N][v], "solve_s")
                                for N in Ns], "o-", label=v)
         ax.set_title(name)
+        Ns_all = sorted(by_n)
+        ax.set_xticks(Ns_all, [str(N) for N in Ns_all])
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         ax.set_xlabel("mesh intervals N")
         ax.set_ylabel("build + solve time (s)")
         ax.grid(True, which="both", alpha=0.3)
