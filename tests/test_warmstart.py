@@ -12,12 +12,15 @@ from ocp.report import save
 from ocp.solve import solve
 
 
-def test_same_mesh_warm_start_converges_at_once(root, tmp_path, solve_config):
+@pytest.mark.parametrize("name", ["goddard", "golf_swing"])
+def test_same_mesh_warm_start_converges_at_once(root, tmp_path, solve_config, name):
     """Re-solving the same NLP from its own primal-dual solution (warm_start_init_point) is a
-    KKT point already: at most 2 iterations (22 cold) and the same cost to 1e-9."""
-    cold = solve_config("goddard")
+    KKT point already: at most 2 iterations (goddard 22 cold, golf 72) and the same cost to
+    1e-9. The golf config scales the NLP (solver.scaling: bounds), so its saved unscaled
+    multipliers must be scaled back on the way in (lam_hat = lam_g / S, z_hat = D lam_x)."""
+    cold = solve_config(name)
     save(cold, tmp_path)
-    warm = solve(ocp.load_config(root / "configs/goddard.yaml"), quiet=True,
+    warm = solve(ocp.load_config(root / f"configs/{name}.yaml"), quiet=True,
                  warm_start_from=tmp_path)
     assert warm.warm_start == "same mesh" and warm.success
     assert warm.iterations <= 2 < cold.iterations
