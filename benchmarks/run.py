@@ -8,9 +8,10 @@
 Every measurement is a whole fresh process (import, build, solve; one thread), and the
 variants are interleaved within each repeat. Modules load from bytecode, as an installed
 package does (the sources are byte-compiled first; PYTHONDONTWRITEBYTECODE is dropped for
-the children: compiling our modules from source would add about 30 ms to every process). Per run: build time (YAML -> NLP and solver, or
-the hand building), solve time, iterations, cost, peak memory (the child's max RSS), and the
-split of the solve between CasADi function evaluations and Ipopt itself (solver.stats()).
+the children: compiling our modules from source would add about 30 ms to every process).
+Per run: build time (YAML -> NLP and solver, or the hand building), solve time, iterations,
+cost, peak memory (the child's max RSS), and the split of the solve between CasADi function
+evaluations and Ipopt itself (solver.stats()).
 Variants:
   ours        `ocp` as shipped, with the config's own options: derivatives assembled per
               interval, compiled C (warm cache)
@@ -70,8 +71,8 @@ def child(variant: str, name: str, N: int) -> dict:
     else:
         sys.path.insert(0, str(ROOT))
         import ocp
-        from ocp.assembly import nlp_functions
-        from ocp.solve import compile_config, ipopt_options
+        from ocp.scaling import make_scaling
+        from ocp.solve import compile_config, ipopt_options, make_solver
         t0 = time.perf_counter()
         sets = [f"transcription.intervals={N}", "transcription.method=hermite-simpson",
                 "transcription.controls=node"]
@@ -81,11 +82,8 @@ def child(variant: str, name: str, N: int) -> dict:
                  "ours_unscaled": ["solver.scaling=none"]}.get(variant, [])
         cfg = ocp.load_config(ROOT / "configs" / f"{name}.yaml", sets)
         nlp = compile_config(cfg).nlp
-        from ocp.scaling import make_scaling, scale_problem
-        prob, dopts, _ = nlp_functions(nlp, cfg.derivatives, cfg.codegen)
         scaling = make_scaling(nlp, cfg.scaling)
-        prob, dopts = scale_problem(prob, dopts, scaling)
-        solver = ca.nlpsol("s", "ipopt", prob, {**ipopt_options(cfg, True), **dopts})
+        solver, _ = make_solver(nlp, cfg, ipopt_options(cfg, True), scaling)
         lbx, ubx, lbg, ubg, x0 = nlp.lbx, nlp.ubx, nlp.lbg, nlp.ubg, nlp.w0
         sense = nlp.dae.model.sense
     build = time.perf_counter() - t0

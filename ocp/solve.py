@@ -16,6 +16,7 @@ from .config import Config
 from .dae import build_dae
 from .errors import OcpError, SolveFailed
 from .model import Model, compile_model
+from .scaling import Scaling, make_scaling, scale_problem
 from .transcription import NLP, resolve_controls, transcribe
 
 if TYPE_CHECKING:  # the analysis modules load after the solve, when a result is built
@@ -329,6 +330,27 @@ def solve(config: Config, quiet: bool = False, strict: bool = False,
     return result
 
 
+def make_solver(nlp: NLP, config: Config, opts: dict, scaling: Scaling,
+                log=None) -> tuple[ca.Function, dict]:
+    """Ipopt (nlpsol) over the NLP in the scaled variables (call it with
+    ``scaling.solver_inputs``), with the config's derivatives, and the record of how they were
+    made. ``opts`` are nlpsol options (:func:`ipopt_options`); ``log`` hears of a compilation."""
+    try:
+        problem, derivative_opts, derivatives = nlp_functions(nlp, config.derivatives,
+                                                              config.codegen, log)
+    except CodegenUnavailable as exc:
+        raise OcpError(f"solver.codegen is on but {exc}", file=config.file,
+                       key="solver.codegen") from None
+    problem, derivative_opts = scale_problem(problem, derivative_opts, scaling)
+    try:
+        solver = ca.nlpsol("ocp", "ipopt", problem, {**opts, **derivative_opts})
+    except RuntimeError as exc:  # an unknown or mistyped Ipopt option
+        detail = str(exc).strip().splitlines()[-1][:200]
+        raise OcpError(f"Ipopt rejected the options {config.ipopt}: {detail}",
+                       file=config.file, key="solver.ipopt") from None
+    return solver, {**derivatives, "scaling": config.scaling}
+
+
 def solve_nlp(comp: Compiled, w0, lbx, ubx, quiet: bool = False,
               verbose: bool = False, warm=None) -> Result:
     """Solve a compiled NLP from the guess w0 within the bounds [lbx, ubx]; check the answer.
@@ -345,26 +367,13 @@ def solve_nlp(comp: Compiled, w0, lbx, ubx, quiet: bool = False,
         else:
             opts["ipopt"] = {**IPOPT_PRIMAL_WARM, **opts["ipopt"]}
     from .progress import Progress
-    from .scaling import make_scaling, scale_problem
     scaling = make_scaling(nlp, config.scaling)
     progress = Progress(nlp.w0.size, nlp.lbg.size, nlp.lbg, nlp.ubg, comp.model.sense,
                         quiet=quiet or verbose, g_scale=scaling.S)
     opts["iteration_callback"] = progress
-    try:
-        problem, derivative_opts, derivatives = nlp_functions(
-            nlp, config.derivatives, config.codegen,
-            None if quiet else lambda msg: print(f"ocp: {msg}", file=sys.stderr, flush=True))
-    except CodegenUnavailable as exc:
-        raise OcpError(f"solver.codegen is on but {exc}", file=config.file,
-                       key="solver.codegen") from None
-    problem, derivative_opts = scale_problem(problem, derivative_opts, scaling)
-    derivatives = {**derivatives, "scaling": config.scaling}
-    try:
-        solver = ca.nlpsol("ocp", "ipopt", problem, {**opts, **derivative_opts})
-    except RuntimeError as exc:  # an unknown or mistyped Ipopt option
-        detail = str(exc).strip().splitlines()[-1][:200]
-        raise OcpError(f"Ipopt rejected the options {config.ipopt}: {detail}",
-                       file=config.file, key="solver.ipopt") from None
+    solver, derivatives = make_solver(
+        nlp, config, opts, scaling,
+        None if quiet else lambda msg: print(f"ocp: {msg}", file=sys.stderr, flush=True))
     comp = Compiled(comp.config, comp.model, nlp, comp.build_time_s + time.perf_counter() - start)
     previous = _install_stop_handlers(progress)   # from here on, a signal stops Ipopt
     start = time.perf_counter()
