@@ -176,7 +176,8 @@ def _convergence_figure(summary, sol):
     for k, lab in (("ipopt/inf_pr", "primal infeasibility"), ("ipopt/inf_du", "dual infeasibility")):
         b.semilogy(it, np.maximum(sol[k], 1e-20), label=lab)
     b.set_xlabel("Ipopt iteration")
-    b.set_ylabel("infeasibility")
+    scaled = summary.get("timing", {}).get("scaling") == "bounds"
+    b.set_ylabel("infeasibility (scaled NLP)" if scaled else "infeasibility")
     b.legend(fontsize=7)
     fig.suptitle(f"{summary['problem']}: Ipopt convergence")
     fig.tight_layout()

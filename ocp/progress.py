@@ -52,7 +52,8 @@ class Progress(ca.Callback):
         if self.quiet:
             self.iter += 1
             return [0]
-        g = np.array(arg[1]).ravel() / self.g_scale if self.ng else np.zeros(0)
+        g = np.array(arg[ca.nlpsol_out().index("g")]).ravel() / self.g_scale if self.ng \
+            else np.zeros(0)
         viol = float(np.maximum(self.lbg - g, g - self.ubg).max(initial=0.0))
         f = float(arg[ca.nlpsol_out().index("f")]) * self.sense
         now = time.perf_counter()

@@ -348,7 +348,7 @@ def make_solver(nlp: NLP, config: Config, opts: dict, scaling: Scaling,
         detail = str(exc).strip().splitlines()[-1][:200]
         raise OcpError(f"Ipopt rejected the options {config.ipopt}: {detail}",
                        file=config.file, key="solver.ipopt") from None
-    return solver, {**derivatives, "scaling": config.scaling}
+    return solver, {**derivatives, "scaling": "none" if scaling.identity else "bounds"}
 
 
 def solve_nlp(comp: Compiled, w0, lbx, ubx, quiet: bool = False,

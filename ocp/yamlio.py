@@ -18,21 +18,23 @@ MAX_NODES = 200_000
 MAX_DEPTH = 200
 
 
-_SafeLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's parser: ~10x faster
-
-
-class Loader(_SafeLoader):
+class PyLoader(yaml.SafeLoader):
     """SafeLoader that also reads YAML 1.2 floats such as 1e-8 (YAML 1.1 wants 1.0e-8)."""
 
 
-Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
-                    |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
-                    |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
-                    |[-+]?\.(?:inf|Inf|INF)
-                    |\.(?:nan|NaN|NAN))$""", re.X),
-    list("-+0123456789."))
+class Loader(getattr(yaml, "CSafeLoader", PyLoader)):
+    """The same with libyaml's parser (about 10x faster) when PyYAML has it."""
+
+
+for _loader in {PyLoader, Loader}:
+    _loader.add_implicit_resolver(
+        "tag:yaml.org,2002:float",
+        re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+                        |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+                        |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+                        |[-+]?\.(?:inf|Inf|INF)
+                        |\.(?:nan|NaN|NAN))$""", re.X),
+        list("-+0123456789."))
 
 
 def load_scalar(text: str):
@@ -87,7 +89,10 @@ def _dotted(path: tuple) -> str:
 def load_text(text: str, file: str = "<string>") -> Tree:
     """Parse YAML text into a :class:`Tree`; syntax errors become :class:`OcpError`."""
     try:
-        root = yaml.compose(text, Loader=Loader)
+        try:
+            root = yaml.compose(text, Loader=Loader)
+        except yaml.YAMLError:   # the pure-Python parser's messages name the character
+            root = yaml.compose(text, Loader=PyLoader)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         raise OcpError(f"malformed YAML: {exc.problem or exc.context}", file=file,

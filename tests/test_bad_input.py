@@ -78,6 +78,21 @@ def test_bad_problem_gives_located_one_line_error(tmp_path, what, problem, fragm
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.parametrize("text, located, named", [
+    ("a:\n\tb: 1\n", "f.yaml:2:1:", "'\\t'"),          # a tab as indentation
+    ("a: *nope\n", "f.yaml:1:4:", "'nope'"),             # an undefined alias
+    ("a: 1\nb", "f.yaml:2:2:", "':'"),                   # a key without its colon
+])
+def test_malformed_yaml_names_the_line_and_the_culprit(text, located, named):
+    """Syntax errors are located at the line of the fault and name the offending character
+    or alias (libyaml's own messages omit them, so the error is re-read with PyYAML's)."""
+    from ocp.errors import OcpError
+    from ocp.yamlio import load_text
+    with pytest.raises(OcpError) as exc:
+        load_text(text, "f.yaml")
+    assert str(exc.value).startswith(located) and named in str(exc.value), str(exc.value)
+
+
 def test_bad_config_key_and_value(tmp_path):
     """Config errors are located too: an unknown transcription method names the config file,
     line and key and suggests the closest valid method."""

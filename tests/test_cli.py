@@ -6,6 +6,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 import ocp
 
@@ -93,6 +94,18 @@ def test_progress_lines_when_not_a_terminal(root, tmp_path):
     assert "objective" in lines[0] and "primal infeasibility" in lines[0] and "\r" not in r.stderr
     q = _ocp("solve", str(root / "configs/goddard.yaml"), "--out", str(tmp_path), "--quiet")
     assert "iter" not in q.stderr
+
+
+@pytest.mark.parametrize("scaling", ["none", "bounds"])
+def test_progress_reports_the_constraint_violation(root, tmp_path, scaling):
+    """The progress line's primal infeasibility is max(lbg - g, g - ubg, 0) of the original
+    constraints, so at the last iteration of a converged solve it is below Ipopt's tolerance,
+    scaled NLP or not (it once showed the objective, 58.8 on the cart-pole)."""
+    r = _ocp("solve", str(root / "configs/cart_pole.yaml"), "--out", str(tmp_path),
+             "--set", f"solver.scaling={scaling}")
+    last = [ln for ln in r.stderr.splitlines() if ln.strip().startswith("iter")][-1]
+    assert r.returncode == 0
+    assert float(last.split("primal infeasibility")[1].split()[0]) < 1e-8, last
 
 
 def _start(root, tmp_path):

@@ -90,3 +90,14 @@ def test_scaled_and_unscaled_solves_agree_in_cost_and_multipliers(root, monkeypa
     assert np.abs(a.lam_g - b.lam_g).max() <= 1e-5 * np.abs(b.lam_g).max()
     la, lb = a.pmp.costates.lam, b.pmp.costates.lam
     assert np.abs(la - lb).max() <= 1e-5 * np.abs(lb).max()
+
+
+def test_a_problem_already_of_order_one_is_reported_unscaled(root, monkeypatch):
+    """Catalyst mixing: every bound and guess is of magnitude 1 or 0, so D = S = 1 and
+    solver.scaling: bounds hands Ipopt the NLP unchanged; the summary says so."""
+    monkeypatch.chdir(root)
+    nlp = _nlp("catalyst_mixing", ["transcription.intervals=10"])
+    assert from_bounds(nlp).identity
+    r = ocp.load_config("configs/catalyst_mixing.yaml",
+                        ["transcription.intervals=10", "solver.scaling=bounds"]).solve(quiet=True)
+    assert r.success and r.timing["scaling"] == "none"
