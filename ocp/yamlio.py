@@ -93,6 +93,9 @@ def load_text(text: str, file: str = "<string>") -> Tree:
             root = yaml.compose(text, Loader=Loader)
         except yaml.YAMLError:   # the pure-Python parser's messages name the character
             root = yaml.compose(text, Loader=PyLoader)
+    except RecursionError:       # PyYAML's composer recurses once per nesting level
+        raise OcpError(f"document nested too deeply (more than {MAX_DEPTH} levels are "
+                       "refused)", file=file) from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         raise OcpError(f"malformed YAML: {exc.problem or exc.context}", file=file,

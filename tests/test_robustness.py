@@ -57,6 +57,15 @@ def test_billion_laughs_is_refused_quickly():
         load_text("\n".join(lines) + "\n", "bomb.yaml")
 
 
+@pytest.mark.parametrize("depth", [300, 1500, 50_000])
+@pytest.mark.parametrize("open_, close", [("[", "]"), ("{a: ", "}")])
+def test_deeply_nested_yaml_is_refused_with_the_file_named(depth, open_, close):
+    """Flow collections nested 300 to 50,000 deep: an OcpError naming the file, never a
+    RecursionError from PyYAML's recursive composer (it used to escape at 1,500 levels)."""
+    with pytest.raises(OcpError, match="deep.yaml"):
+        load_text("a: " + open_ * depth + close * depth + "\n", "deep.yaml")
+
+
 def _solve(tmp_path, problem, *sets):
     (tmp_path / "p.yaml").write_text(problem)
     (tmp_path / "c.yaml").write_text("problem: p.yaml\n")
