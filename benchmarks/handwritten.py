@@ -58,11 +58,11 @@ def rot(th, r):
                       r[0] * ca.sin(th) + r[1] * ca.cos(th))
 
 
-def constrained_mechanics(q, qd, u, bodies, gravity, Phi, B, alpha, beta):
-    """x = [q; qd] -> [qd; qdd] for rigid bodies [(mass, inertia, com position(q), angle(q))]
-    with holonomic constraints Phi(q) = 0 (Baumgarte alpha, beta) and generalized force B u.
-    Also returns the invariants [Phi; Jc qd] and the projection directions [Jc' 0; 0 Jc']."""
-    n, c = q.numel(), Phi.numel()
+def mechanics_terms(q, qd, u, bodies, gravity, Phi, B, alpha, beta):
+    """M(q), the applied minus bias force F = B u - C qd - grad V, Jc, Jc qd and the
+    constraint right-hand side b = -Jcdot qd - 2 alpha Jc qd - beta^2 Phi of rigid bodies
+    [(mass, inertia, com position(q), angle(q))] with holonomic constraints Phi(q) = 0."""
+    n = q.numel()
     M = ca.SX(n, n)
     bias = ca.SX(n, 1)
     g = ca.DM(gravity)
@@ -74,19 +74,32 @@ def constrained_mechanics(q, qd, u, bodies, gravity, Phi, B, alpha, beta):
         bias += ca.mtimes(J.T, m * ca.jtimes(ca.mtimes(J, qd), q, qd) - m * g)
     Jc = ca.jacobian(Phi, q)
     Jcqd = ca.mtimes(Jc, qd)
-    # KKT system [[M, Jc'], [Jc, 0]] [qdd; -lam] = [F; b] by elimination: M = R'R,
-    # Schur complement S = Jc M^-1 Jc' = W'W = L'L (cheaper in SX than ca.solve on the
-    # (n + c)-square KKT matrix: 850 vs 1160 instructions for the golf swing's f, 21.6k vs
-    # 32.9k for its Hessian; same numbers)
     F = ca.mtimes(B, u) - bias
     b = -ca.jtimes(Jcqd, q, qd) - 2 * alpha * Jcqd - beta ** 2 * Phi
+    return M, F, Jc, Jcqd, b
+
+
+def kkt_solve(M, F, Jc, b):
+    """qdd, lam of [[M, Jc'], [Jc, 0]] [qdd; -lam] = [F; b] by elimination: M = R'R,
+    Schur complement S = Jc M^-1 Jc' = W'W = L'L (cheaper in SX than ca.solve on the
+    (n + c)-square KKT matrix: 850 vs 1160 instructions for the golf swing's f, 21.6k vs
+    32.9k for its Hessian; same numbers)."""
     R = ca.chol(M)
     Minv = lambda v: ca.solve(R, ca.solve(R.T, v))  # noqa: E731  triangular substitutions
     a0 = Minv(F)
     W = ca.solve(R.T, Jc.T)
     Ls = ca.chol(ca.mtimes(W.T, W))
     lam = ca.solve(Ls, ca.solve(Ls.T, b - ca.mtimes(Jc, a0)))
-    qdd = a0 + Minv(ca.mtimes(Jc.T, lam))
+    return a0 + Minv(ca.mtimes(Jc.T, lam)), lam
+
+
+def constrained_mechanics(q, qd, u, bodies, gravity, Phi, B, alpha, beta):
+    """x = [q; qd] -> [qd; qdd] for rigid bodies [(mass, inertia, com position(q), angle(q))]
+    with holonomic constraints Phi(q) = 0 (Baumgarte alpha, beta) and generalized force B u.
+    Also returns the invariants [Phi; Jc qd] and the projection directions [Jc' 0; 0 Jc']."""
+    n, c = q.numel(), Phi.numel()
+    M, F, Jc, Jcqd, b = mechanics_terms(q, qd, u, bodies, gravity, Phi, B, alpha, beta)
+    qdd, _ = kkt_solve(M, F, Jc, b)
     x = ca.vertcat(q, qd)
     f = ca.Function("f", [x, u], [ca.vertcat(qd, qdd)])
     inv = ca.Function("inv", [x], [ca.vertcat(Phi, Jcqd)])

@@ -16,27 +16,15 @@ import handwritten as hw   # the hand-written builders (explicit variant)
 
 
 def mechanics_parts(q, qd, u, bodies, gravity, Phi, B, alpha, beta):
-    """Same model as hw.constrained_mechanics, exposing the implicit residual."""
+    """The hand-written golf model's implicit residual res(x, u, [qdd; lam]) and, for the
+    initial guess only, its explicit [qdd; lam] (hw.kkt_solve)."""
     n, c = q.numel(), Phi.numel()
-    M = ca.SX(n, n); bias = ca.SX(n, 1); g = ca.DM(gravity)
-    for m, I, r, th in bodies:
-        J, Jw = ca.jacobian(r, q), ca.jacobian(th, q)
-        M += m * ca.mtimes(J.T, J) + I * ca.mtimes(Jw.T, Jw)
-        bias += ca.mtimes(J.T, m * ca.jtimes(ca.mtimes(J, qd), q, qd) - m * g)
-    Jc = ca.jacobian(Phi, q)
-    Jcqd = ca.mtimes(Jc, qd)
-    F = ca.mtimes(B, u) - bias
-    cb = ca.jtimes(Jcqd, q, qd) + 2 * alpha * Jcqd + beta ** 2 * Phi
-    qdd = ca.SX.sym("qdd", n); lam = ca.SX.sym("lam", c)
-    x = ca.vertcat(q, qd); a = ca.vertcat(qdd, lam)
+    M, F, Jc, _, b = hw.mechanics_terms(q, qd, u, bodies, gravity, Phi, B, alpha, beta)
+    qdd, lam = ca.SX.sym("qdd", n), ca.SX.sym("lam", c)
+    x, a = ca.vertcat(q, qd), ca.vertcat(qdd, lam)
     res = ca.Function("res", [x, u, a], [ca.vertcat(ca.mtimes(M, qdd) - ca.mtimes(Jc.T, lam) - F,
-                                                   ca.mtimes(Jc, qdd) + cb)])
-    # explicit solution (for the initial guess of a only)
-    R = ca.chol(M)
-    Minv = lambda v: ca.solve(R, ca.solve(R.T, v))
-    a0 = Minv(F); W = ca.solve(R.T, Jc.T); Ls = ca.chol(ca.mtimes(W.T, W))
-    lm = ca.solve(Ls, ca.solve(Ls.T, -cb - ca.mtimes(Jc, a0)))
-    aex = ca.Function("aex", [x, u], [ca.vertcat(a0 + Minv(ca.mtimes(Jc.T, lm)), lm)])
+                                                   ca.mtimes(Jc, qdd) - b)])
+    aex = ca.Function("aex", [x, u], [ca.vertcat(*hw.kkt_solve(M, F, Jc, b))])
     return res, aex
 
 
