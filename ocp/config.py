@@ -11,7 +11,7 @@ from .collocation import METHODS
 from .dae import CONSTRAINT_METHODS, ConstraintOptions
 from .errors import OcpError
 from .spec import ProblemSpec, load_problem
-from .yamlio import Tree, View, load_file, load_scalar
+from .yamlio import Tree, View, load_file, load_scalar, nfkc
 
 CONFIG_KEYS = ("problem", "description", "transcription", "constraints", "solver", "output",
                "expect", "mesh_refinement")
@@ -75,7 +75,7 @@ def apply_overrides(tree: Tree, overrides) -> Tree:
         if "=" not in item:
             raise OcpError(f"--set expects KEY.PATH=VALUE, got '{item}'", file=tree.file)
         key, text = item.split("=", 1)
-        parts = [p for p in key.strip().split(".")]
+        parts = [nfkc(p) for p in key.strip().split(".")]   # as the file's keys
         if not all(p.isidentifier() for p in parts):
             raise OcpError(f"--set: '{key}' is not a dotted key path", file=tree.file)
         try:
@@ -91,7 +91,7 @@ def apply_overrides(tree: Tree, overrides) -> Tree:
         marks[tuple(parts)] = (None, None)   # errors name the key, not a line of the file
         for i in range(1, len(parts)):
             marks.setdefault(tuple(parts[:i]), (None, None))
-    return Tree(tree.file, data, marks)
+    return Tree(tree.file, data, marks, tree.renamed)
 
 
 def parse_config(root: View, overrides=()) -> Config:

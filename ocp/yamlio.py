@@ -5,7 +5,10 @@ keys, merge keys and alias bombs are refused with an :class:`OcpError` naming th
 """
 from __future__ import annotations
 
+import os
 import re
+import stat
+import unicodedata
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterator
@@ -16,6 +19,13 @@ from .errors import OcpError, Where, did_you_mean
 
 MAX_NODES = 200_000
 MAX_DEPTH = 200
+MAX_FILE_BYTES = 5 * 2**20   # YAML files larger than 5 MiB are refused, unread
+
+
+def nfkc(name):
+    """A name as Python's parser sees an identifier: Unicode NFKC-normalised ('ﬁ' -> 'fi',
+    fullwidth 'ｘ' -> 'x'). Non-strings are returned unchanged."""
+    return unicodedata.normalize("NFKC", name) if isinstance(name, str) else name
 
 
 class PyLoader(yaml.SafeLoader):
@@ -48,9 +58,11 @@ class Tree:
     file: str
     data: Any
     marks: dict = field(repr=False)
+    renamed: dict = field(default_factory=dict, repr=False)  # dotted key -> key as written
 
 
-def _build(node, file: str, path: tuple, marks: dict, budget: list, depth: int):
+def _build(node, file: str, path: tuple, marks: dict, budget: list, depth: int,
+           renamed: dict):
     budget[0] += 1
     if budget[0] > MAX_NODES or depth > MAX_DEPTH:
         raise OcpError("document too large or too deeply nested (alias expansion?)", file=file,
@@ -58,25 +70,41 @@ def _build(node, file: str, path: tuple, marks: dict, budget: list, depth: int):
     marks[path] = (node.start_mark.line + 1, node.start_mark.column + 1)
     if isinstance(node, yaml.MappingNode):
         out: dict = {}
+        written: dict = {}   # normalised key -> key as written
         for knode, vnode in node.value:
             if not isinstance(knode, yaml.ScalarNode):
                 raise OcpError("mapping keys must be plain words", file=file,
                                line=knode.start_mark.line + 1, key=_dotted(path) or None)
-            key = knode.value
-            if knode.tag == "tag:yaml.org,2002:merge" or key == "<<":
+            raw = knode.value
+            if knode.tag == "tag:yaml.org,2002:merge" or raw == "<<":
                 raise OcpError("YAML merge keys ('<<') are not supported", file=file,
                                line=knode.start_mark.line + 1, key=_dotted(path) or None)
+            key = nfkc(raw)
             if key in out:
-                raise OcpError(f"duplicate key '{key}' (first on line {marks[path + (key,)][0]})",
-                               file=file, line=knode.start_mark.line + 1,
+                first = marks[path + (key,)][0]
+                message = (f"duplicate key '{key}' (first on line {first})"
+                           if written[key] == raw else same_name(written[key], first, raw,
+                                                                  knode.start_mark.line + 1))
+                raise OcpError(message, file=file, line=knode.start_mark.line + 1,
                                column=knode.start_mark.column + 1, key=_dotted(path + (key,)))
-            out[key] = _build(vnode, file, path + (key,), marks, budget, depth + 1)
+            written[key] = raw
+            if key != raw:
+                renamed[_dotted(path + (key,))] = raw
+            out[key] = _build(vnode, file, path + (key,), marks, budget, depth + 1, renamed)
             marks[path + (key,)] = (knode.start_mark.line + 1, knode.start_mark.column + 1)
         return out
     if isinstance(node, yaml.SequenceNode):
-        return [_build(v, file, path + (i,), marks, budget, depth + 1)
+        return [_build(v, file, path + (i,), marks, budget, depth + 1, renamed)
                 for i, v in enumerate(node.value)]
     return yaml.constructor.SafeConstructor().construct_object(node)
+
+
+def same_name(a: str, line_a, b: str, line_b) -> str:
+    """The message for two spellings of one name: "'ﬁ' (line 5) and 'fi' (line 7) are the
+    same name after Unicode NFKC normalisation"."""
+    at = lambda line: f" (line {line})" if line is not None else ""  # noqa: E731
+    return (f"'{a}'{at(line_a)} and '{b}'{at(line_b)} are the same name after Unicode NFKC "
+            "normalisation")
 
 
 def _dotted(path: tuple) -> str:
@@ -104,20 +132,47 @@ def load_text(text: str, file: str = "<string>") -> Tree:
     except yaml.YAMLError as exc:
         raise OcpError(f"malformed YAML: {exc}", file=file) from None
     marks: dict = {}
-    data = {} if root is None else _build(root, file, (), marks, [0], 0)
-    return Tree(file, data, marks)
+    renamed: dict = {}
+    data = {} if root is None else _build(root, file, (), marks, [0], 0, renamed)
+    return Tree(file, data, marks, renamed)
+
+
+def read_text(path: str | Path, limit: int = MAX_FILE_BYTES) -> str:
+    """The UTF-8 text of a regular file of at most ``limit`` bytes. Directories, devices
+    (/dev/zero) and FIFOs are refused without opening them, larger files after reading at most
+    limit + 1 bytes; every failure is an :class:`OcpError` naming the file."""
+    name = str(path)
+    too_big = (f"file is larger than {limit / 2**20:g} MiB; YAML input is capped at "
+               f"{limit} bytes (ocp.yamlio.MAX_FILE_BYTES)")
+    try:
+        mode = os.stat(path).st_mode
+        if not stat.S_ISREG(mode):
+            kind = ("a directory" if stat.S_ISDIR(mode) else "a FIFO" if stat.S_ISFIFO(mode)
+                    else "a device" if stat.S_ISCHR(mode) or stat.S_ISBLK(mode) else
+                    "a socket" if stat.S_ISSOCK(mode) else "not a regular file")
+            raise OcpError(f"cannot read file: it is {kind}, not a regular file", file=name)
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+        with os.fdopen(fd, "rb") as fh:
+            st = os.fstat(fh.fileno())   # the file opened may not be the one looked at
+            if not stat.S_ISREG(st.st_mode):
+                raise OcpError("cannot read file: not a regular file", file=name)
+            if st.st_size > limit:
+                raise OcpError(too_big, file=name)
+            data = fh.read(limit + 1)
+    except OSError as exc:
+        raise OcpError(f"cannot read file: {exc.strerror}", file=name) from None
+    if len(data) > limit:   # grew after the fstat
+        raise OcpError(too_big, file=name)
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError:
+        raise OcpError("file is not UTF-8 text", file=name) from None
 
 
 def load_file(path: str | Path) -> Tree:
-    """Read and parse a YAML file; a missing file is an :class:`OcpError`."""
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise OcpError(f"cannot read file: {exc.strerror}", file=str(path)) from None
-    except UnicodeDecodeError:
-        raise OcpError("file is not UTF-8 text", file=str(path)) from None
-    return load_text(text, str(path))
+    """Read (:func:`read_text`: regular files up to MAX_FILE_BYTES) and parse a YAML file;
+    a missing, special or oversized file is an :class:`OcpError`."""
+    return load_text(read_text(path), str(path))
 
 
 @dataclass(frozen=True)
