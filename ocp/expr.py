@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from typing import Callable, Mapping
 
 import casadi as ca
+import numpy as np
 
 from .errors import OcpError, Where, did_you_mean
 
@@ -109,7 +110,9 @@ class _Compiler:
             return self.name(node.id)
         if isinstance(node, ast.BinOp) and type(node.op) in _BINOPS:
             a, b = self.run(node.left, d), self.run(node.right, d)
-            return _BINOPS[type(node.op)](a, b)
+            if isinstance(node.op, ast.Div) and _is_zero(b):
+                raise self.fail(f"division by zero in '{_short(_unparse(node))}'")
+            return self.finite(node, _BINOPS[type(node.op)](a, b))
         if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
             a = self.run(node.operand, d)
             return -a if isinstance(node.op, ast.USub) else a
@@ -123,9 +126,20 @@ class _Compiler:
                 out = r if out is None else ca.logic_and(out, r)
             return out
         if isinstance(node, ast.Call):
-            return self.call(node, d)
+            return self.finite(node, self.call(node, d))
         raise self.fail(f"{_describe(node)} is not allowed",
                         "expressions use numbers, names, + - * / ^, and whitelisted functions")
+
+    def finite(self, node, value):
+        """``value`` (the SX of ``node``), refused when it folds to a constant inf or NaN:
+        an error naming the sub-expression, not a solve ending in invalid_number."""
+        sx = ca.SX(value) if isinstance(value, (int, float)) else value
+        if isinstance(sx, ca.SX) and sx.is_constant() and sx.numel():
+            bad = [v for v in np.array(ca.evalf(sx)).ravel() if not math.isfinite(v)]
+            if bad:
+                raise self.fail(f"'{_short(_unparse(node))}' evaluates to {bad[0]}",
+                                "a constant sub-expression must be a finite number")
+        return value
 
     def name(self, ident: str):
         if ident.startswith("__"):
@@ -191,6 +205,21 @@ class _Compiler:
             return self.scope.kinematics(fname, body, marker)
         except OcpError as exc:
             raise self.fail(exc.message, exc.hint) from None
+
+
+def _is_zero(v) -> bool:
+    """A constant zero divisor (numerically zero, so 1/(p - p) with a parameter p too)."""
+    sx = ca.SX(v) if isinstance(v, (int, float)) else v
+    return isinstance(sx, ca.SX) and sx.numel() > 0 and sx.is_constant() and \
+        bool((np.array(ca.evalf(sx)) == 0).any())
+
+
+def _unparse(node) -> str:
+    """The source of a sub-expression (canonical form, '^' written as '**')."""
+    try:
+        return ast.unparse(node)
+    except (RecursionError, ValueError):
+        return "..."
 
 
 def _describe(node) -> str:

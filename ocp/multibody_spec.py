@@ -16,7 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .errors import Where, did_you_mean
-from .yamlio import View
+from .yamlio import View, nfkc
 
 JOINT_TYPES = ("revolute", "prismatic", "weld", "point_on_line")
 BODY_KEYS = ("mass", "com", "inertia", "markers", "description")
@@ -138,7 +138,7 @@ def parse_multibody(v: View, mode_view: View, expr, pair, identifier) -> Multibo
         jtype = jv["type"].text(JOINT_TYPES)
         ends = []
         for end in ("parent", "child"):
-            b = jv[end].text()
+            b = nfkc(jv[end].text())   # names as values are normalised like the keys
             if b not in names:
                 raise jv[end].error(f"unknown body '{b}'", did_you_mean(b, names))
             ends.append(b)
@@ -203,7 +203,7 @@ def _markers(bv: View, expr, pair, identifier) -> tuple:
 
 
 def _point(pv: View, body: str, markers: set, pair) -> PointRef:
-    val = pv.value
+    val = nfkc(pv.value)
     if isinstance(val, str):
         if val not in markers:
             raise pv.error(f"body '{body}' has no marker '{val}'", did_you_mean(val, markers))

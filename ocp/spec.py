@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 from .errors import Where, did_you_mean
 from .expr import RESERVED
-from .yamlio import View, load_file, load_text
+from .yamlio import View, load_file, load_text, nfkc, same_name
 
 if TYPE_CHECKING:   # the bodies form loads its parser only when a problem uses it
     from .multibody_spec import MultibodySpec
@@ -171,7 +171,9 @@ def _opt_expr(v: View) -> Expr | None:
 
 
 def _label(name, v: View, what: str) -> str:
-    """A name outside the expression namespace (constraint, output, body, joint, marker)."""
+    """A name outside the expression namespace (constraint, output, body, joint, marker),
+    NFKC-normalised like the keys (:func:`ocp.yamlio.nfkc`)."""
+    name = nfkc(name)
     if (not isinstance(name, str) or not name.isidentifier() or name.startswith("_")
             or keyword.iskeyword(name)):
         raise v.error(f"'{name}' is not a valid {what} name",
@@ -180,6 +182,9 @@ def _label(name, v: View, what: str) -> str:
 
 
 def _identifier(name, v: View, what: str) -> str:
+    """A name of the expression namespace, NFKC-normalised as Python's parser normalises the
+    identifiers of the expressions (so a fullwidth or ligature spelling is the same name)."""
+    name = nfkc(name)
     if (not isinstance(name, str) or not name.isidentifier() or name.startswith("_")
             or keyword.iskeyword(name) or name in ("True", "False", "None")):
         raise v.error(f"'{name}' is not a valid {what} name",
@@ -228,7 +233,7 @@ def _guess(v: View) -> Guess | None:
 
 def _variable(name: str, v: View, control: bool) -> Variable:
     v.mapping(CONTROL_KEYS if control else VARIABLE_KEYS)
-    _identifier(name, v, "control" if control else "state")
+    name = _identifier(name, v, "control" if control else "state")
     lower = upper = None
     if v.has("bounds") and v.get("bounds") is not None:
         lower, upper = _pair(v["bounds"])
@@ -334,8 +339,12 @@ def _mechanics(v: View) -> MechanicsSpec:
     coords = tuple(_identifier(c.value, c, "coordinate") for c in coords_v.seq())
     if not coords:
         raise coords_v.error("at least one coordinate is needed")
-    if len(set(coords)) != len(coords):
-        raise coords_v.error("coordinates must be distinct")
+    for i, c in enumerate(coords):
+        if c in coords[:i]:
+            first = coords.index(c)
+            a, b = coords_v[first], coords_v[i]
+            raise b.error("coordinates must be distinct" if a.value == b.value else
+                          same_name(a.value, a.where().line, b.value, b.where().line))
     has_t, has_m = v.has("kinetic_energy"), v.has("mass_matrix")
     if has_t == has_m:
         raise v.error("give exactly one of 'kinetic_energy' and 'mass_matrix'")
@@ -430,7 +439,10 @@ def parse_problem(root: View) -> ProblemSpec:
                 raise w.error(f"{what} names may not start with 'lam_' (reserved for the "
                               "constraint multipliers in solution.npz)")
             if n in seen:
-                raise w.error(f"{what} '{n}' clashes with a name declared at line {seen[n].line}")
+                raw = [root.tree.renamed.get(x.key, n) for x in (seen[n], w)]
+                raise w.error(same_name(raw[0], seen[n].line, raw[1], w.line) if raw[0] != raw[1]
+                              else f"{what} '{n}' clashes with a name declared at line "
+                                   f"{seen[n].line}")
             seen[n] = w
     return ProblemSpec(
         file=root.tree.file, name=name, source=source,
