@@ -10,6 +10,7 @@ import yaml
 from .collocation import METHODS
 from .dae import CONSTRAINT_METHODS, ConstraintOptions
 from .errors import OcpError
+from .options import read_ipopt
 from .spec import ProblemSpec, load_problem
 from .yamlio import Tree, View, load_file, load_scalar, nfkc
 
@@ -133,16 +134,10 @@ def parse_config(root: View, overrides=()) -> Config:
     ipopt, wall, derivatives, codegen, scaling = {}, None, "interval", "auto", "none"
     if root.has("solver"):
         v = root["solver"].mapping(SOLVER_KEYS)
-        if v.has("ipopt"):
-            for k, ov in v["ipopt"].mapping().items():
-                if isinstance(ov.value, bool):   # YAML reads yes/no as booleans
-                    ipopt[k] = "yes" if ov.value else "no"
-                    continue
-                if not isinstance(ov.value, (int, float, str)):
-                    raise ov.error("Ipopt options are numbers or strings")
-                ipopt[k] = ov.value
+        if v.has("ipopt"):   # an allow-list, typed and ranged (ocp.options)
+            ipopt = read_ipopt(v["ipopt"])
         if v.has("max_wall_time"):
-            wall = v["max_wall_time"].number()
+            wall = v["max_wall_time"].number(positive=True)
         if v.has("derivatives"):
             derivatives = v["derivatives"].text(DERIVATIVES)
         if v.has("codegen"):
@@ -156,15 +151,13 @@ def parse_config(root: View, overrides=()) -> Config:
     if root.has("expect"):
         v = root["expect"].mapping(EXPECT_KEYS, required=("cost",))
         expect = Expect(cost=v["cost"].number(),
-                        rtol=v["rtol"].number() if v.has("rtol") else 1e-4,
-                        atol=v["atol"].number() if v.has("atol") else 0.0,
+                        rtol=v["rtol"].number(minimum=0) if v.has("rtol") else 1e-4,
+                        atol=v["atol"].number(minimum=0) if v.has("atol") else 0.0,
                         source=v["source"].text() if v.has("source") else "")
     refine = None
     if root.has("mesh_refinement"):
         v = root["mesh_refinement"].mapping(MESH_REFINEMENT_KEYS, required=("tolerance",))
-        tol = v["tolerance"].number()
-        if not tol > 0:
-            raise v["tolerance"].error("must be positive")
+        tol = v["tolerance"].number(positive=True)
         refine = {"tolerance": tol,
                   "max_iterations": v["max_iterations"].integer(0)
                   if v.has("max_iterations") else 6,

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from . import config as C
 from . import multibody_spec as MB
+from . import options as O
 from . import spec as S
 
 DOCS = "docs/language.md"
@@ -81,7 +82,7 @@ def problem_schema() -> dict:
 
 def config_schema() -> dict:
     """Schema of a solve config file."""
-    num = {"type": "number"}
+    num, nonneg = {"type": "number"}, {"type": "number", "minimum": 0}
     schema = _obj(C.CONFIG_KEYS, ("problem",), {
         "problem": {"type": "string"}, "output": {"type": "string"},
         "transcription": _obj(C.TRANSCRIPTION_KEYS, props={
@@ -93,16 +94,16 @@ def config_schema() -> dict:
             "method": {"enum": ["baumgarte", "projection"]}, "alpha": num, "beta": num,
             "enforce": {"enum": ["all", "first"]}}),
         "solver": _obj(C.SOLVER_KEYS, props={
-            "ipopt": {"type": "object",
-                      "additionalProperties": {"type": ["number", "string", "boolean"]}},
-            "max_wall_time": num, "derivatives": {"enum": list(C.DERIVATIVES)},
+            "ipopt": O.json_schema(),   # the allow-list, each option with its type and range
+            "max_wall_time": {"type": "number", "exclusiveMinimum": 0},
+            "derivatives": {"enum": list(C.DERIVATIVES)},
             "codegen": {"enum": [*C.CODEGEN, True, False]},
             "scaling": {"enum": list(C.SCALING)}}),
         "mesh_refinement": _obj(C.MESH_REFINEMENT_KEYS, ("tolerance",), {
             "tolerance": {"type": "number", "exclusiveMinimum": 0},
             "max_iterations": {"type": "integer", "minimum": 0},
             "max_intervals": {"type": "integer", "minimum": 1}}),
-        "expect": _obj(C.EXPECT_KEYS, ("cost",), {"cost": num, "rtol": num, "atol": num,
+        "expect": _obj(C.EXPECT_KEYS, ("cost",), {"cost": num, "rtol": nonneg, "atol": nonneg,
                                                   "source": {"type": "string"}})},
         doc=f"ocp solve config ({DOCS})")
     return {"$schema": "https://json-schema.org/draft/2020-12/schema",

@@ -16,6 +16,7 @@ from .config import Config
 from .dae import build_dae
 from .errors import OcpError, SolveFailed
 from .model import Model, compile_model
+from .options import effective, nlpsol_options, seal
 from .scaling import Scaling, make_scaling, scale_problem
 from .transcription import NLP, resolve_controls, transcribe
 
@@ -282,19 +283,10 @@ def compile_config(config: Config, mesh=None, dae=None) -> Compiled:
     return Compiled(config, model, nlp, time.perf_counter() - start)
 
 
-def ipopt_options(config: Config, quiet: bool) -> dict:
-    """nlpsol options: the config's Ipopt options over project defaults."""
-    ipopt = {"tol": 1e-8, "max_iter": 3000, "sb": "yes", "print_level": 0 if quiet else 5,
-             # MUMPS pivot threshold, by measurement (benchmarks/RESULTS.md): Ipopt's 1e-6
-             # lets iterative refinement fail on long meshes, and each failure costs another
-             # factorisation (golf swing, 400 intervals: 456 -> 159 iterations)
-             "mumps_pivtol": 1e-4}
-    if config.max_wall_time is not None:
-        ipopt["max_wall_time"] = float(config.max_wall_time)
-    ipopt.update(config.ipopt)
-    if quiet:
-        ipopt["print_level"] = 0
-    return {"ipopt": ipopt, "print_time": False}
+def ipopt_options(config: Config, quiet: bool, log=None) -> dict:
+    """nlpsol options: the config's (allow-listed) Ipopt options over the project defaults,
+    never an options file; ``log``: a path for Ipopt's full log (ocp.options.nlpsol_options)."""
+    return nlpsol_options(config.ipopt, config.max_wall_time, quiet, log)
 
 
 def solve(config: Config, quiet: bool = False, strict: bool = False,
@@ -334,7 +326,9 @@ def make_solver(nlp: NLP, config: Config, opts: dict, scaling: Scaling,
                 log=None) -> tuple[ca.Function, dict]:
     """Ipopt (nlpsol) over the NLP in the scaled variables (call it with
     ``scaling.solver_inputs``), with the config's derivatives, and the record of how they were
-    made. ``opts`` are nlpsol options (:func:`ipopt_options`); ``log`` hears of a compilation."""
+    made. ``opts`` are nlpsol options (:func:`ipopt_options`); ``log`` hears of a compilation.
+    The record's ``ipopt_options`` are the Ipopt options passed (:func:`ocp.options.effective`)."""
+    opts = {**opts, "ipopt": seal(opts.get("ipopt", {}))}   # never read ./ipopt.opt
     try:
         problem, derivative_opts, derivatives = nlp_functions(nlp, config.derivatives,
                                                               config.codegen, log)
@@ -348,7 +342,8 @@ def make_solver(nlp: NLP, config: Config, opts: dict, scaling: Scaling,
         detail = str(exc).strip().splitlines()[-1][:200]
         raise OcpError(f"Ipopt rejected the options {config.ipopt}: {detail}",
                        file=config.file, key="solver.ipopt") from None
-    return solver, {**derivatives, "scaling": "none" if scaling.identity else "bounds"}
+    return solver, {**derivatives, "scaling": "none" if scaling.identity else "bounds",
+                    "ipopt_options": effective(opts)}
 
 
 def solve_nlp(comp: Compiled, w0, lbx, ubx, quiet: bool = False,

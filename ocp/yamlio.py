@@ -246,11 +246,27 @@ class View:
         return [self[i] for i in range(len(v))]
 
     # scalars ------------------------------------------------------------------------------
-    def number(self) -> float:
+    def number(self, *, finite: bool = True, minimum: float | None = None,
+               maximum: float | None = None, above: float | None = None,
+               below: float | None = None, positive: bool = False) -> float:
+        """The value as a float: finite unless ``finite=False`` (a NaN never is), within the
+        inclusive ``minimum``/``maximum`` and the exclusive ``above``/``below`` (``positive``
+        is ``above=0``)."""
         v = self.value
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             raise self.error(f"expected a number, got {_kind(v)}")
-        return float(v)
+        x = float(v)
+        if x != x or (finite and x in (float("inf"), float("-inf"))):
+            raise self.error(f"expected a finite number, got {x}")
+        above = 0.0 if positive and above is None else above
+        for bad, say in ((minimum is not None and x < minimum, f"at least {minimum}"),
+                         (maximum is not None and x > maximum, f"at most {maximum}"),
+                         (above is not None and not x > above,
+                          "positive" if above == 0 else f"greater than {above}"),
+                         (below is not None and not x < below, f"less than {below}")):
+            if bad:
+                raise self.error(f"must be {say}, got {v}")
+        return x
 
     def text(self, choices=None) -> str:
         v = self.value
@@ -260,12 +276,14 @@ class View:
             raise self.error(f"'{v}' is not one of {', '.join(choices)}", did_you_mean(v, choices))
         return v
 
-    def integer(self, minimum: int | None = None) -> int:
+    def integer(self, minimum: int | None = None, maximum: int | None = None) -> int:
         v = self.value
         if isinstance(v, bool) or not isinstance(v, int):
             raise self.error(f"expected an integer, got {_kind(v)}")
         if minimum is not None and v < minimum:
             raise self.error(f"must be at least {minimum}, got {v}")
+        if maximum is not None and v > maximum:
+            raise self.error(f"must be at most {maximum}, got {v}")
         return v
 
     def boolean(self) -> bool:

@@ -177,8 +177,9 @@ def test_one_state_no_control_solves(tmp_path):
 
 def test_unavailable_linear_solver_is_an_input_error(tmp_path):
     """Ipopt accepts linear_solver: ma27 at creation but refuses it at solve time (no HSL in
-    the bundled build): an input error naming solver.ipopt (exit 2), not a failed solve with
-    a garbage iteration count."""
+    the bundled build): the allow-list (ocp.options) refuses it when the config is read, an
+    input error naming solver.ipopt.linear_solver and the choices (exit 2), not a failed solve
+    with a garbage iteration count."""
     r = _run(tmp_path, GOOD, "problem: p.yaml\nsolver: {ipopt: {linear_solver: ma27}}\n")
-    assert r.returncode == 2 and "solver.ipopt" in r.stderr and "Invalid_Option" in r.stderr
-    assert "Traceback" not in r.stderr
+    assert r.returncode == 2 and "solver.ipopt.linear_solver" in r.stderr
+    assert "mumps, spral" in r.stderr and "Traceback" not in r.stderr
