@@ -102,8 +102,10 @@ def parse_config(root: View, overrides=()) -> Config:
         root["description"].text()
     base = Path(root.tree.file).parent
     problem_path = base / root["problem"].text()
-    if not problem_path.is_file():
+    if not problem_path.exists():
         raise root["problem"].error(f"problem file '{problem_path}' does not exist")
+    if not problem_path.is_file():   # /dev/zero, a FIFO, a directory: never opened
+        raise root["problem"].error(f"problem file '{problem_path}' is not a regular file")
     problem = load_problem(problem_path)
 
     tr = Transcription()

@@ -278,8 +278,10 @@ def compile_config(config: Config, mesh=None, dae=None) -> Compiled:
         dae = build_dae(compile_model(config.problem), config.constraints)
     model = dae.model
     tr = config.transcription
-    nlp = transcribe(dae, scheme(tr.method, tr.degree), tr.intervals,
-                     resolve_controls(dae, tr.controls), mesh=mesh)
+    sc, controls = scheme(tr.method, tr.degree), resolve_controls(dae, tr.controls)
+    from .limits import check_config   # refuse a mesh too large for this machine, unbuilt
+    check_config(config, dae, sc, controls, tr.intervals if mesh is None else len(mesh) - 1)
+    nlp = transcribe(dae, sc, tr.intervals, controls, mesh=mesh)
     return Compiled(config, model, nlp, time.perf_counter() - start)
 
 
