@@ -115,7 +115,7 @@ def nlp_functions(nlp, derivatives: str = "interval", codegen: str = "auto",
     required), "off". ``log(message)`` hears of a compilation before it starts."""
     import time
 
-    from .codegen import CodegenUnavailable, compile_functions, model_hash
+    from .codegen import CodegenUnavailable, auto_reason, compile_functions, model_hash
     if derivatives == "graph" or not nlp.parts:
         return nlp.problem, {}, {"derivatives": "graph", "codegen": "off"}
     start = time.perf_counter()
@@ -124,14 +124,17 @@ def nlp_functions(nlp, derivatives: str = "interval", codegen: str = "auto",
     if codegen != "off":
         # keyed by the interval Function and the code that differentiates it (this file)
         key = model_hash([interval], Path(__file__).read_text())
+        intervals = max(int(a.shape[1]) for a in nlp.parts["args"])
         try:
-            compiled, hit = compile_functions(
+            compiled, how = compile_functions(
                 lambda: list(dataclasses.astuple(interval_derivatives(interval))),
                 list(NAMES), key,
-                None if log is None else lambda so: log(
-                    f"compiling the interval derivatives to C (once per model, cached as {so})"))
+                None if log is None else lambda where: log(
+                    f"compiling the interval derivatives to C (once per model, {where})"),
+                None if codegen == "on" else lambda functions: auto_reason(functions,
+                                                                           intervals))
             fns = IntervalDerivatives(*compiled)
-            info["codegen"] = "cached" if hit else "compiled"
+            info["codegen"] = how
         except CodegenUnavailable as exc:
             if codegen == "on":
                 raise

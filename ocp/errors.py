@@ -49,3 +49,13 @@ class Where:
     def error(self, message: str, hint: str | None = None) -> OcpError:
         return OcpError(message, file=self.file, line=self.line, column=self.column,
                         key=self.key, hint=hint)
+
+
+class Interrupted(KeyboardInterrupt):
+    """SIGINT or SIGTERM during a step that cannot stop at an iterate (a C compilation, see
+    ocp.codegen): the step was cleaned up (compiler killed, temporary files removed) and
+    abandoned. ``signal_name`` is "SIGINT" or "SIGTERM" (the CLI exits 130 or 143)."""
+
+    def __init__(self, signal_name: str):
+        super().__init__(signal_name)
+        self.signal_name = signal_name

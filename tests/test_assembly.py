@@ -68,7 +68,8 @@ def test_compiled_library_is_cached_and_keyed_by_the_model(root, monkeypatch, tm
         ("hager", ["transcription.intervals=5"]), ("hager", ["transcription.intervals=9"]),
         ("lqr_scalar", ["transcription.intervals=5"]))]
     assert [i["codegen"] for i in infos] == ["compiled", "cached", "compiled"]
-    assert len(list(tmp_path.glob("ocp_*.so"))) == 2
+    assert len(list(tmp_path.glob("ocp_*/lib.so"))) == 2
+    assert len(list(tmp_path.glob("ocp_*/manifest.json"))) == 2
 
 
 def test_without_a_compiler_auto_falls_back_and_on_is_an_input_error(root, monkeypatch,
@@ -89,12 +90,16 @@ def test_without_a_compiler_auto_falls_back_and_on_is_an_input_error(root, monke
     assert p.returncode == 2 and "solver.codegen" in p.stderr and "Traceback" not in p.stderr
 
 
-def test_unwritable_cache_falls_back_to_sx(root, monkeypatch, tmp_path):
-    """A cache path that cannot be a directory (here a regular file) is not fatal: codegen
-    auto reports it as unavailable and the solve evaluates SX, with the same cost."""
+def test_unwritable_cache_builds_elsewhere(root, monkeypatch, tmp_path, capsys):
+    """A cache path that cannot be a directory (here under a regular file) is not fatal: one
+    warning line, the library is compiled in a private temporary directory, same cost."""
     monkeypatch.chdir(root)
     blocker = tmp_path / "file"
     blocker.write_text("")
     monkeypatch.setenv("OCP_CACHE_DIR", str(blocker / "cache"))
+    if codegen.compiler() is None:
+        pytest.skip("no C compiler")
     r = ocp.load_config("configs/hager.yaml").solve(quiet=True)
-    assert r.timing["codegen"].startswith("unavailable") and abs(r.cost - 0.864164497769) < 1e-8
+    assert r.timing["codegen"] == "compiled" and abs(r.cost - 0.864164497769) < 1e-8
+    err = [line for line in capsys.readouterr().err.splitlines() if "codegen cache" in line]
+    assert len(err) == 1 and "cannot create it" in err[0]
