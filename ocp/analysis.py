@@ -104,15 +104,38 @@ class Checks:
     max_reintegration_error: float | None   # None when the integrator failed
     drift: dict = field(default_factory=dict, repr=False)  # per-point |Phi|, |Jc qd| arrays
 
+    @classmethod
+    def unavailable(cls) -> "Checks":
+        """The record when the checks themselves failed: every residual unknown (NaN)."""
+        nan = float("nan")
+        return cls(nan, nan, nan, nan, nan, nan, nan, None)
 
-def checks(nlp: NLP, w: np.ndarray, g: np.ndarray, tr: Trajectory) -> Checks:
-    """Defects, constraint and bound violations, and |Phi|, |Jc qd| on nodes and a fine grid."""
+
+def _worst(*values) -> float:
+    """The largest entry of the values (arrays or numbers), NaN if any is NaN (Python's max
+    would drop it), 0 when there are none."""
+    flat = np.concatenate([np.ravel(np.asarray(v, dtype=float)) for v in values])
+    return float(flat.max()) if flat.size else 0.0
+
+
+def constraint_values(nlp: NLP, w: np.ndarray) -> np.ndarray:
+    """g(w) evaluated from the NLP's own expression graph (not the solver's last report, which
+    after a failed first iteration holds zeros where the model gives NaN)."""
+    import casadi as ca
+    fn = ca.Function("g", [nlp.problem["x"]], [nlp.problem["g"]])
+    return np.array(fn(w)).ravel()
+
+
+def checks(nlp: NLP, w: np.ndarray, tr: Trajectory) -> Checks:
+    """Defects, constraint and bound violations, and |Phi|, |Jc qd| on nodes and a fine grid,
+    all recomputed at w with the model's own functions; a NaN residual is reported as NaN."""
+    g = constraint_values(nlp, w)
     gi = nlp.g_index
-    defect = np.abs(g[gi["defect"].ravel()]).max() if gi["defect"].size else 0.0
+    defect = _worst(np.abs(g[gi["defect"].ravel()]))
     viol = np.maximum(nlp.lbg - g, g - nlp.ubg)
     viol[gi["defect"].ravel()] = 0.0
-    cv = float(max(viol.max(initial=0.0), 0.0))
-    bv = float(max(np.maximum(nlp.lbx - w, w - nlp.ubx).max(initial=0.0), 0.0))
+    cv = _worst(0.0, viol)
+    bv = _worst(0.0, np.maximum(nlp.lbx - w, w - nlp.ubx))   # NaN where w is NaN
     nc = nlp.dae.nc
     pn = pdn = pr = pdr = 0.0
     drift = {}
@@ -122,14 +145,14 @@ def checks(nlp: NLP, w: np.ndarray, g: np.ndarray, tr: Trajectory) -> Checks:
         fine = np.abs(_eval(nlp.functions["inv"], x_fine))
         drift = {"phi": inv[:nc], "jc_qd": inv[nc:], "t_fine": t_fine,
                  "phi_fine": fine[:nc], "jc_qd_fine": fine[nc:]}
-        pn, pdn = float(inv[:nc].max()), float(inv[nc:].max())
-        pr, pdr = float(fine[:nc].max()), float(fine[nc:].max())
-        cv = max(cv, pn, pdn)
+        pn, pdn = _worst(inv[:nc]), _worst(inv[nc:])
+        pr, pdr = _worst(fine[:nc]), _worst(fine[nc:])
+        cv = _worst(cv, pn, pdn)
     try:
-        reint = float(reintegrate(nlp, tr)[0].max())
+        reint = _worst(reintegrate(nlp, tr)[0])
     except RuntimeError:  # the integrator failed (e.g. a non-finite iterate): record it
         reint = None
-    return Checks(float(defect), cv, bv, pn, pdn, pr, pdr, reint, drift)
+    return Checks(defect, cv, bv, pn, pdn, pr, pdr, reint, drift)
 
 
 def evaluate_outputs(nlp: NLP, tr: Trajectory) -> dict:

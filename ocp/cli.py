@@ -42,6 +42,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="re-solve the detected arc sequence with the switching times as "
                    "decision variables (results in DIR/refined/)")
     s.add_argument("--plot", action="store_true", help="also write the figures to DIR/plots/")
+    s.add_argument("--ipopt-log", action="store_true",
+                   help="write Ipopt's full log (print level 5) to DIR/ipopt.log")
     s.add_argument("--warm-start", metavar="RESULTS_DIR",
                    help="start from a previous solution: exactly (with multipliers) on the same "
                    "mesh, interpolated onto another")
@@ -53,6 +55,8 @@ def _parser() -> argparse.ArgumentParser:
     pl.add_argument("--what", nargs="+", metavar="NAME",
                     help="states controls costates switching hamiltonian forces")
     pl.add_argument("--format", default="png", choices=("png", "svg", "pdf"))
+    pl.add_argument("--out", metavar="DIR", help="with several results directories: where the "
+                    "overlays go (default: FIRST/compare/)")
     sc = sub.add_parser("schema", help="print the JSON Schema of problem or config files",
                         description="Print the JSON Schema (draft 2020-12) of problem or config "
                         "files, built from the loader's own key definitions, for editors.")
@@ -76,12 +80,8 @@ def _plot(args) -> int:
     from .errors import OcpError
     from .plots import FIGURES, compare_results, plot_results
 
-    for d in args.results:
-        if not (Path(d) / "summary.json").is_file() or not (Path(d) / "solution.npz").is_file():
-            raise OcpError("not a results directory (summary.json and solution.npz expected)",
-                           file=str(d))
     if len(args.results) > 1:
-        for p in compare_results(args.results, args.format):
+        for p in compare_results(args.results, args.format, args.out):
             print(p)
         return EXIT_OK
     results = Path(args.results[0])
@@ -104,8 +104,6 @@ def _schema(args) -> int:
 def _inspect(args) -> int:
     import json
 
-    import numpy as np
-
     from .errors import OcpError
     from .geometry import inspect
     from .spec import load_problem
@@ -115,10 +113,11 @@ def _inspect(args) -> int:
         raise OcpError("inspect needs a mechanics problem (mechanics: ...)", file=args.problem)
     solution = None
     if args.solution:
-        try:
-            solution = dict(np.load(f"{args.solution}/solution.npz"))
-        except OSError as exc:
-            raise OcpError(f"cannot read {args.solution}/solution.npz: {exc}") from None
+        from .bundle import read_results
+        summary, solution = read_results(args.solution)
+        if summary["problem"] != spec.name:
+            raise OcpError(f"--solution is a solution of '{summary['problem']}', not of "
+                           f"'{spec.name}'", file=args.solution)
     try:
         report = inspect(spec, solution, args.christoffel)
     except KeyError as exc:
@@ -154,37 +153,84 @@ def _inspect(args) -> int:
 
 
 def _solve(args) -> int:
-    from .config import load_config
-    from pathlib import Path
+    import dataclasses
 
-    from .report import refinement_table, save, summary_table
+    from .bundle import Bundle
+    from .config import load_config
+    from .report import refinement_table, summary_table, write_result
     from .solve import solve
 
     config = load_config(args.config, args.overrides)
-    result = solve(config, quiet=args.quiet, verbose=args.verbose,
-                   warm_start_from=args.warm_start)
-    extra = {}
-    if args.refine_structure and result.success:
-        from .refine import RefinementNotApplicable, refine_structure
+    with Bundle(args.out or config.output) as bundle:   # --out checked before the build
+        if args.ipopt_log:   # the one place Ipopt writes a file: inside this run's bundle
+            config = dataclasses.replace(config, ipopt_log=bundle.path / "ipopt.log")
+        result = solve(config, quiet=args.quiet, verbose=args.verbose,
+                       warm_start_from=args.warm_start)
+        extra, errors = {}, []
+        if args.refine_structure and result.success:
+            extra["structure_refinement"] = _refine(result, bundle, args.quiet, errors)
         try:
-            ref = refine_structure(result, quiet=args.quiet)
-            extra["structure_refinement"] = ref.summary()
-            save(ref.result, Path(args.out or config.output) / "refined")
-        except RefinementNotApplicable as exc:
-            extra["structure_refinement"] = {"status": "not applicable", "reason": str(exc)}
-    out = save(result, args.out or config.output, extra)
+            write_result(result, bundle.path, bundle.run_id, extra, errors)
+            figures = _figures(bundle) if args.plot else []
+            out = bundle.commit()
+        except OSError as exc:   # a full disk, a directory removed under us
+            return _rescue(result, exc, bundle)
     print(summary_table(result))
     if "structure_refinement" in extra:
         print(refinement_table(extra["structure_refinement"]))
     print(f"  results written to {out}/summary.json and {out}/solution.npz")
-    if args.plot:
-        from .plots import plot_results
-        paths = plot_results(out)
-        print(f"  figures: {', '.join(str(p) for p in paths)}")
+    if figures:
+        print(f"  figures: {', '.join(str(out / p) for p in figures)}")
     if not result.success:
         print(f"ocp: {result.message}", file=sys.stderr)
         return exit_code(result.status)
     return EXIT_OK
+
+
+def _refine(result, bundle, quiet: bool, errors: list) -> dict:
+    """The structure refinement's summary, its solve written to the bundle's refined/."""
+    from .refine import RefinementNotApplicable, refine_structure
+    from .report import write_result
+    try:
+        ref = refine_structure(result, quiet=quiet)
+    except RefinementNotApplicable as exc:
+        return {"status": "not applicable", "reason": str(exc)}
+    except Exception as exc:   # noqa: BLE001 -- the first solve is kept whatever happens
+        errors.append({"step": "structure refinement",
+                       "error": f"{type(exc).__name__}: {exc}"[:400]})
+        return {"status": "failed", "reason": f"{type(exc).__name__}: {exc}"[:400]}
+    write_result(ref.result, bundle.path / "refined", bundle.run_id + "-refined")
+    return ref.summary()
+
+
+def _figures(bundle) -> list:
+    """Draw the figures into the staged bundle; paths relative to it. A figure that fails is
+    not a reason to lose the run: the error is printed and the results still committed."""
+    from .plots import plot_results
+    try:
+        return [p.relative_to(bundle.path) for p in plot_results(bundle.path)]
+    except Exception as exc:   # noqa: BLE001
+        print(f"ocp: warning: the figures failed ({type(exc).__name__}: {exc})"[:300],
+              file=sys.stderr)
+        return []
+
+
+def _rescue(result, exc: OSError, bundle) -> int:
+    """The results could not be written where asked: write them to a new directory under the
+    system's temporary directory instead and say where (exit 2)."""
+    import tempfile
+    from pathlib import Path
+
+    from .report import save
+    where = Path(tempfile.mkdtemp(prefix=f"ocp-{result.problem}-")) / "results"
+    try:
+        save(result, where)
+        saved = f"saved them to {where} instead"
+    except (OSError, ValueError) as exc2:
+        saved = f"and not to {where} either ({exc2})"
+    print(f"ocp: error: cannot write the results to {bundle.target} ({exc.strerror or exc}); "
+          f"{saved}", file=sys.stderr)
+    return EXIT_INPUT
 
 
 def main(argv=None) -> int:
@@ -199,9 +245,10 @@ def main(argv=None) -> int:
     except OcpError as exc:
         print(f"ocp: error: {exc}", file=sys.stderr)
         return EXIT_INPUT
-    except KeyboardInterrupt:
-        print("ocp: interrupted", file=sys.stderr)
-        return EXIT_INTERRUPT
+    except KeyboardInterrupt as exc:   # before Ipopt runs (a build, a compile): nothing saved
+        signal_name = getattr(exc, "signal_name", "SIGINT")
+        print(f"ocp: interrupted ({signal_name})", file=sys.stderr)
+        return 143 if signal_name == "SIGTERM" else EXIT_INTERRUPT
     except BrokenPipeError:   # `ocp solve ... | head`: the results are already written
         import os
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())

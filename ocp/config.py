@@ -61,6 +61,7 @@ class Config:
     derivatives: str = "interval"   # NLP derivatives: per-interval assembly or MX graph AD
     codegen: str = "auto"           # compile the interval Functions to C: auto | on | off
     scaling: str = "none"           # NLP variable/defect scaling: none | bounds (ocp.scaling)
+    ipopt_log: Path | None = None   # Ipopt's full log (ocp solve --ipopt-log), in the results
 
     def solve(self, quiet: bool = False, strict: bool = False):
         """Compile and solve; returns a :class:`ocp.solve.Result` (see :func:`ocp.solve.solve`)."""

@@ -10,20 +10,23 @@ from pathlib import Path
 from .report import pmp_table
 
 
-def write_report(results: str | Path) -> Path:
-    """Write RESULTS/report.html from summary.json and the figures in RESULTS/plots/."""
+def write_report(results: str | Path, figure_paths) -> Path:
+    """Write RESULTS/report.html (atomically) from summary.json and the given figure files
+    (this drawing's, never whatever else lies in RESULTS/plots/)."""
+    from .bundle import atomic_write, read_summary
     results = Path(results)
-    s = json.loads((results / "summary.json").read_text())
+    s = read_summary(results)
     rows = "".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(_fmt(s[k]))}</td></tr>"
                    for k in ("problem", "status", "cost", "tf", "iterations", "build_time_s",
                              "solve_time_s", "max_defect", "max_constraint_violation",
                              "max_reintegration_error") if k in s)
     checks = "".join(
-        f"<tr><th>{html.escape(k)}</th><td>{v['value']:.3e}</td><td>{v['tol']:.0e}</td>"
+        f"<tr><th>{html.escape(k)}</th><td>{_num(v['value'], '.3e')}</td>"
+        f"<td>{_num(v['tol'], '.0e')}</td>"
         f"<td class='{'ok' if v['pass'] else 'bad'}'>{'pass' if v['pass'] else 'FAIL'}</td></tr>"
         for k, v in s.get("pmp", {}).items())
     figures = []
-    for p in sorted((results / "plots").glob("*")):
+    for p in figure_paths:
         mime = {".png": "image/png", ".gif": "image/gif", ".svg": "image/svg+xml"}.get(p.suffix)
         if mime:
             data = base64.b64encode(p.read_bytes()).decode()
@@ -45,8 +48,13 @@ transcription {html.escape(json.dumps(s.get('transcription')))}</p>
 <h2>Figures</h2>{''.join(figures)}
 </body></html>"""
     out = results / "report.html"
-    out.write_text(page, encoding="utf-8")
+    atomic_write(out, lambda fh: fh.write(page.encode("utf-8")))
     return out
+
+
+def _num(v, spec: str) -> str:
+    """A number as ``spec`` formats it; null (a non-finite value in summary.json) as such."""
+    return format(v, spec) if isinstance(v, (int, float)) else html.escape(str(v))
 
 
 def _fmt(v) -> str:

@@ -155,7 +155,7 @@ mumps_dep_tol = real
 _FILES = "names a file Ipopt would read or write, and a config never touches the file system"
 _CLAIM = "asserts a structure of the NLP that ocp builds itself; a wrong claim gives wrong answers"
 REFUSED = {
-    "output_file": _FILES + " (ocp writes Ipopt's log only into the results directory)",
+    "output_file": _FILES + " (use ocp solve --ipopt-log: DIR/ipopt.log in the results)",
     "file_print_level": "sets the detail of the Ipopt log file, which only ocp opens",
     "file_append": "appends to the Ipopt log file, which only ocp opens",
     "option_file_name": _FILES + " (ocp always sets it to '', so no ipopt.opt is read)",

@@ -6,7 +6,6 @@ mechanisms the constraint multipliers and joint forces. Axes carry names and uni
 """
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
@@ -20,9 +19,8 @@ FIGURES = ("states", "controls", "costates", "switching", "hamiltonian", "forces
 
 
 def _load(results: Path):
-    summary = json.loads((results / "summary.json").read_text())
-    sol = dict(np.load(results / "solution.npz"))
-    return summary, sol
+    from .bundle import read_results
+    return read_results(results)
 
 
 def _label(name: str, unit: str) -> str:
@@ -220,36 +218,49 @@ def make_figures(results: str | Path, what=None) -> dict:
 
 
 def plot_results(results: str | Path, what=None, fmt: str = "png") -> list[Path]:
-    """Write each applicable figure to RESULTS/plots/<name>.<fmt>; returns the paths."""
+    """Draw each applicable figure into a fresh RESULTS/plots/ (it replaces the old one whole,
+    so it holds only this drawing's figures) and write RESULTS/report.html; returns the
+    paths."""
+    import tempfile
+
     import matplotlib.pyplot as plt
-    out_dir = Path(results) / "plots"
-    out_dir.mkdir(parents=True, exist_ok=True)
-    paths = []
-    for name, fig in make_figures(results, what).items():
-        path = out_dir / f"{name}.{fmt}"
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-        paths.append(path)
-    if what is None or "mechanism" in what:
-        summary, sol = _load(Path(results))
-        if any(k.startswith("body/") for k in sol):
-            gif = out_dir / "mechanism.gif"
-            write_gif(summary, sol, gif)
-            paths.append(gif)
+
+    from .bundle import replace_dir
     from .html_report import write_report
-    paths.append(write_report(results))
+    results = Path(results)
+    figures = make_figures(results, what)
+    staging = Path(tempfile.mkdtemp(dir=results, prefix=".plots.tmp-"))
+    try:
+        names = []
+        for name, fig in figures.items():
+            fig.savefig(staging / f"{name}.{fmt}", dpi=110)
+            plt.close(fig)
+            names.append(f"{name}.{fmt}")
+        if what is None or "mechanism" in what:
+            summary, sol = _load(results)
+            if any(k.startswith("body/") for k in sol):
+                write_gif(summary, sol, staging / "mechanism.gif")
+                names.append("mechanism.gif")
+        replace_dir(staging, results / "plots")
+    finally:
+        import shutil
+        shutil.rmtree(staging, ignore_errors=True)
+    paths = [results / "plots" / n for n in names]
+    paths.append(write_report(results, paths))
     return paths
 
 
-def compare_results(dirs, fmt: str = "png") -> list[Path]:
+def compare_results(dirs, fmt: str = "png", out=None) -> list[Path]:
     """Overlay the states and controls of several results directories (mesh sizes,
-    transcriptions) on the same axes; files go to the first directory's plots/."""
+    transcriptions) on the same axes; files go to ``out`` (default: FIRST/compare/)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
+    from .bundle import atomic_write
     runs = [(Path(d), *_load(Path(d))) for d in dirs]
     base = runs[0][1]
-    out_dir = runs[0][0] / "plots"
+    out_dir = Path(out) if out else runs[0][0] / "compare"
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = []
     for kind in ("states", "controls"):
@@ -270,7 +281,7 @@ def compare_results(dirs, fmt: str = "png") -> list[Path]:
         fig.suptitle(f"{base['problem']}: {kind}, {len(runs)} runs")
         fig.tight_layout()
         path = out_dir / f"compare_{kind}.{fmt}"
-        fig.savefig(path, dpi=110)
+        atomic_write(path, lambda fh: fig.savefig(fh, dpi=110, format=fmt))
         plt.close(fig)
         paths.append(path)
     return paths

@@ -1,10 +1,9 @@
-"""Result -> files and text: summary.json, solution.npz (written atomically), a summary table."""
+"""Result -> files and text: summary.json and solution.npz (tagged with one run id, written into
+a bundle, :mod:`ocp.bundle`), the summary table."""
 from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -12,40 +11,59 @@ import numpy as np
 from .solve import Result
 
 
-def _atomic_write(path: Path, write) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            write(fh)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def _jsonable(v):
+def _jsonable(v, path: str = "", non_finite: dict | None = None):
+    """v with numpy scalars as Python numbers and non-finite floats as null; the dotted path
+    of each of those goes into ``non_finite`` with its value ("nan", "inf", "-inf")."""
+    if isinstance(v, np.generic):
+        v = v.item()
     if isinstance(v, float) and not math.isfinite(v):
+        if non_finite is not None:
+            non_finite[path] = str(v)
         return None
     if isinstance(v, dict):
-        return {k: _jsonable(x) for k, x in v.items()}
+        return {k: _jsonable(x, f"{path}.{k}" if path else str(k), non_finite)
+                for k, x in v.items()}
     if isinstance(v, (list, tuple)):
-        return [_jsonable(x) for x in v]
-    if isinstance(v, np.generic):
-        return _jsonable(v.item())
+        return [_jsonable(x, f"{path}[{i}]", non_finite) for i, x in enumerate(v)]
     return v
 
 
+def summary_json(summary: dict) -> bytes:
+    """summary.json's text: standard JSON (non-finite numbers are null, listed with their
+    values under ``non_finite``)."""
+    non_finite: dict = {}
+    data = _jsonable(summary, "", non_finite)
+    data["non_finite"] = non_finite
+    return json.dumps(data, indent=2, allow_nan=False).encode()
+
+
+def write_result(result: Result, directory: Path, run_id: str, extra: dict | None = None,
+                 errors: list | None = None) -> None:
+    """Write summary.json (plus ``extra`` keys) and solution.npz, both tagged with ``run_id``,
+    into a fresh ``directory`` (a bundle's staging directory). An array that cannot be
+    produced is left out and its error added to the summary's ``analysis_errors``."""
+    directory.mkdir(parents=True, exist_ok=True)
+    errors = list(errors or [])
+    try:
+        arrays = result.solution_arrays()
+    except Exception as exc:   # noqa: BLE001 -- keep the iterate whatever failed
+        errors.append({"step": "solution arrays", "error": f"{type(exc).__name__}: {exc}"[:400]})
+        arrays = result.essential_arrays()
+    summary = {**result.summary(), **(extra or {}), "run_id": run_id}
+    summary["analysis_errors"] = summary.get("analysis_errors", []) + errors
+    with open(directory / "solution.npz", "xb") as fh:
+        np.savez(fh, run_id=np.array(run_id), **arrays)
+    with open(directory / "summary.json", "xb") as fh:
+        fh.write(summary_json(summary))
+
+
 def save(result: Result, out_dir: str | Path, extra: dict | None = None) -> Path:
-    """Write ``summary.json`` (plus ``extra`` keys) and ``solution.npz`` into ``out_dir``,
-    each atomically."""
-    out = Path(out_dir)
-    text = json.dumps(_jsonable({**result.summary(), **(extra or {})}), indent=2).encode()
-    _atomic_write(out / "summary.json", lambda fh: fh.write(text))
-    arrays = result.solution_arrays()
-    _atomic_write(out / "solution.npz", lambda fh: np.savez(fh, **arrays))
-    return out
+    """Write a results directory (summary.json plus ``extra`` keys, solution.npz) at
+    ``out_dir`` as one bundle: the files appear together or not at all."""
+    from .bundle import Bundle
+    with Bundle(out_dir) as bundle:
+        write_result(result, bundle.path, bundle.run_id, extra)
+        return bundle.commit()
 
 
 def _derivatives_line(t: dict) -> str:
@@ -89,6 +107,8 @@ def summary_table(result: Result) -> str:
         ok = abs(s["cost"] - e["cost"]) <= e["atol"] + e["rtol"] * abs(e["cost"])
         rows.append(("expected cost", f"{e['cost']:.10g} (rel. error {e['relative_error']:.1e}, "
                      f"{'within' if ok else 'OUTSIDE'} tolerance)"))
+    for e in s.get("analysis_errors", []):
+        rows.append(("ANALYSIS FAILED", f"{e['step']}: {e['error']}"))
     width = max(len(k) for k, _ in rows)
     text = "\n".join(f"  {k:<{width}}  {v}" for k, v in rows)
     return text + pmp_table(s)
@@ -96,11 +116,16 @@ def summary_table(result: Result) -> str:
 
 def refinement_table(r: dict) -> str:
     """The structure refinement's outcome, as text."""
-    if r.get("status") == "not applicable":
-        return f"\n  structure refinement: not applicable ({r['reason']})"
+    if r.get("status") in ("not applicable", "failed"):
+        return f"\n  structure refinement: {r['status']} ({r['reason']})"
     sw = ", ".join(f"{t:.8g}" for t in r["switching_times"])
     return (f"\n  structure refinement ({len(r['phases'])} phases, {r['intervals']} intervals): "
             f"{r['status']}, cost {r['cost']:.10g}\n    switching times: {sw}")
+
+
+def _f(v, spec: str) -> str:
+    """A number formatted by ``spec``; None (non-finite in summary.json) as 'nan'."""
+    return "nan" if v is None else format(v, spec)
 
 
 def pmp_table(s: dict) -> str:
@@ -109,19 +134,22 @@ def pmp_table(s: dict) -> str:
         return ""
     lines = ["", "  Pontryagin checks (value / tolerance):"]
     for name, c in s["pmp"].items():
-        lines.append(f"    {name:<28} {c['value']:.2e} / {c['tol']:.0e}  "
+        lines.append(f"    {name:<28} {_f(c['value'], '.2e')} / {_f(c['tol'], '.0e')}  "
                      f"{'pass' if c['pass'] else 'FAIL'}")
     for w in s.get("pmp_warnings", []):
         lines.append(f"    warning: {w}")
     for u, a in s.get("arcs", {}).items():
-        arcs = ", ".join(f"{x['kind']} [{x['start']:.5g}, {x['end']:.5g}]" for x in a["arcs"])
+        arcs = ", ".join(f"{x['kind']} [{_f(x['start'], '.5g')}, {_f(x['end'], '.5g')}]"
+                         for x in a["arcs"])
         lines.append(f"  arcs of {u}{' (CHATTERING)' if a['chattering'] else ''}: {arcs}")
         if a["switching_times"]:
-            sw = ", ".join(f"{x['t']:.5g} +- {x['uncertainty']:.1g}" for x in a["switching_times"])
+            sw = ", ".join(f"{_f(x['t'], '.5g')} +- {_f(x['uncertainty'], '.1g')}"
+                           for x in a["switching_times"])
             lines.append(f"    switching times: {sw}")
         for sa in a.get("singular_arcs", []):
             if sa["max_law_error"] is not None:
-                lines.append(f"    singular [{sa['start']:.4g}, {sa['end']:.4g}]: |u - u_s| <= "
-                             f"{sa['max_law_error']:.1e} of the range, Legendre-Clebsch "
-                             f"{sa['glc_min']:.3g} ({'ok' if sa['glc_ok'] else 'VIOLATED'})")
+                lines.append(f"    singular [{_f(sa['start'], '.4g')}, {_f(sa['end'], '.4g')}]: "
+                             f"|u - u_s| <= {_f(sa['max_law_error'], '.1e')} of the range, "
+                             f"Legendre-Clebsch {_f(sa['glc_min'], '.3g')} "
+                             f"({'ok' if sa['glc_ok'] else 'VIOLATED'})")
     return "\n".join(lines)

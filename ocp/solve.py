@@ -4,6 +4,7 @@ from __future__ import annotations
 import sys
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import casadi as ca
@@ -77,6 +78,7 @@ class Result:
     timing: dict = field(default_factory=dict)   # derivatives used, evaluation / Ipopt split
     warm_start: str | None = None                # None, "same mesh" or "interpolated"
     mesh_refinement: dict | None = None          # ocp.mesh.MeshRefinement.summary()
+    analysis_errors: tuple = ()                  # ({"step", "error"}, ...) of failed reports
 
     @property
     def message(self) -> str:
@@ -91,7 +93,9 @@ class Result:
             "problem": self.problem, "status": self.status, "ipopt_status": self.ipopt_status,
             "success": self.success, "cost": self.cost, "tf": self.tf,
             "iterations": self.iterations, "build_time_s": self.build_time_s,
-            "solve_time_s": self.solve_time_s, "timing": self.timing,
+            "solve_time_s": self.solve_time_s,
+            "timing": {k: v for k, v in self.timing.items() if k != "ipopt_options"},
+            "ipopt_options": self._ipopt_options(),
             "warm_start": self.warm_start, "mesh_refinement": self.mesh_refinement,
             "max_defect": c.max_defect,
             "max_constraint_violation": c.max_constraint_violation,
@@ -105,6 +109,7 @@ class Result:
             "config": cfg.file, "problem_file": cfg.problem.file,
             "overrides": list(cfg.overrides),
             "variables": self._variables(),
+            "analysis_errors": list(self.analysis_errors),
         }
         if self.compiled.nlp.dae.nc:
             out["holonomic"] = {
@@ -144,6 +149,14 @@ class Result:
                              "relative_error": abs(self.cost - e.cost) / max(abs(e.cost), 1e-300)}
         return out
 
+    def _ipopt_options(self) -> dict:
+        """The options Ipopt was given; the log file, which lives in the results directory,
+        by its name there (it was written into the bundle's staging directory)."""
+        opts = dict(self.timing.get("ipopt_options", {}))
+        if "output_file" in opts:
+            opts["output_file"] = Path(opts["output_file"]).name
+        return opts
+
     def _variables(self) -> dict:
         """Names, units and bounds of the states and controls (for plots and readers)."""
         m = self.compiled.model
@@ -171,14 +184,24 @@ class Result:
         out["ground/markers"] = np.array(ground).T if ground else np.zeros((2, 0))
         return out
 
-    def solution_arrays(self) -> dict:
-        """Arrays written to solution.npz: t, one per state, control and constraint multiplier."""
+    def essential_arrays(self) -> dict:
+        """The arrays no report can fail to give: t, the states and controls at the nodes and
+        stages, the raw NLP vectors (enough for plots of the variables and a warm start)."""
         m, tr = self.compiled.model, self.trajectory
         out = {"t": tr.t}
         for i, n in enumerate(m.state_names):
             out[n] = tr.x[i]
         for i, n in enumerate(m.control_names):
             out[n] = tr.u[i]
+        out["stage/t"], out["stage/x"], out["stage/u"] = tr.t_stage, tr.X, tr.U
+        out["nlp/w"], out["nlp/lam_g"], out["nlp/lam_x"] = self.w, self.lam_g, self.lam_x
+        return out
+
+    def solution_arrays(self) -> dict:
+        """Arrays written to solution.npz: the essential ones, the constraint multipliers,
+        forces, outputs, drawings, references, invariants, costates and Ipopt's history."""
+        m, tr = self.compiled.model, self.trajectory
+        out = self.essential_arrays()
         if m.mech is not None:
             for i, n in enumerate(m.mech.constraint_names):
                 out[f"lam_{n}"] = self.lam[i]
@@ -205,8 +228,6 @@ class Result:
         for k in ("obj", "inf_pr", "inf_du", "mu"):
             if k in self.history:
                 out[f"ipopt/{k}"] = self.history[k]
-        out["stage/t"], out["stage/x"], out["stage/u"] = tr.t_stage, tr.X, tr.U
-        out["nlp/w"], out["nlp/lam_g"], out["nlp/lam_x"] = self.w, self.lam_g, self.lam_x
         return out
 
 
@@ -229,15 +250,6 @@ def _restore_handlers(previous):
     import signal
     for sig, h in previous.items():
         signal.signal(sig, h)
-
-
-def _certificate(nlp, tr, w, sol) -> PMPReport | None:
-    from .pmp import pmp_report
-    try:
-        return pmp_report(nlp, tr, w, np.array(sol["lam_g"]).ravel(),
-                          np.array(sol["lam_x"]).ravel())
-    except (RuntimeError, ValueError, np.linalg.LinAlgError):  # never lose a solve to it
-        return None
 
 
 def model_warnings(nlp: NLP) -> list[str]:
@@ -288,7 +300,8 @@ def compile_config(config: Config, mesh=None, dae=None) -> Compiled:
 def ipopt_options(config: Config, quiet: bool, log=None) -> dict:
     """nlpsol options: the config's (allow-listed) Ipopt options over the project defaults,
     never an options file; ``log``: a path for Ipopt's full log (ocp.options.nlpsol_options)."""
-    return nlpsol_options(config.ipopt, config.max_wall_time, quiet, log)
+    return nlpsol_options(config.ipopt, config.max_wall_time, quiet,
+                          config.ipopt_log if log is None else log)
 
 
 def solve(config: Config, quiet: bool = False, strict: bool = False,
@@ -391,24 +404,47 @@ def solve_nlp(comp: Compiled, w0, lbx, ubx, quiet: bool = False,
     if progress.stop_requested is not None:
         status = f"interrupted ({progress.stop_requested})"
     w = np.array(sol["x"]).ravel()
-    g = np.array(sol["g"]).ravel()
-    from .analysis import checks, evaluate_outputs, extract, multipliers_at_nodes
+    lam_g, lam_x = np.array(sol["lam_g"]).ravel(), np.array(sol["lam_x"]).ravel()
+    return _result(comp, w, lam_g, lam_x, float(sol["f"]) * comp.model.sense, stats, status,
+                   ipopt_status, solve_time, derivatives, warm)
+
+
+def _result(comp: Compiled, w, lam_g, lam_x, cost, stats, status, ipopt_status, solve_time,
+            derivatives, warm) -> Result:
+    """The Result of a finished Ipopt run. Every post-solve step (checks, multipliers, forces,
+    outputs, the Pontryagin certificate) runs guarded: one that fails is recorded in
+    ``analysis_errors`` with its exception, and the iterate is never lost to it."""
+    from .analysis import Checks, checks, evaluate_outputs, extract, multipliers_at_nodes
     from .forces import force_report
+    from .pmp import pmp_report
+    nlp, m = comp.nlp, comp.model
+    errors: list[dict] = []
+
+    def attempt(step: str, fn, fallback):
+        try:
+            with np.errstate(all="ignore"):
+                return fn()
+        except Exception as exc:   # noqa: BLE001 -- any failure of a report, recorded
+            errors.append({"step": step, "error": f"{type(exc).__name__}: {exc}"[:400]})
+            return fallback
+
     tr = extract(nlp, w)
-    m = comp.model
     return Result(
         problem=m.name, status=status, ipopt_status=ipopt_status,
         success=bool(stats.get("success", False)) and status in ("optimal", "acceptable"),
-        cost=float(sol["f"]) * m.sense, tf=tr.tf, iterations=int(stats.get("iter_count", -1)),
+        cost=cost, tf=tr.tf, iterations=int(stats.get("iter_count", -1)),
         build_time_s=comp.build_time_s, solve_time_s=solve_time, trajectory=tr,
-        checks=checks(nlp, w, g, tr), lam=multipliers_at_nodes(nlp, tr),
-        forces=force_report(nlp.dae, tr, nlp.scheme.b) if m.mech is not None else None,
-        outputs=evaluate_outputs(nlp, tr), pmp=_certificate(nlp, tr, w, sol), w=w,
-        lam_g=np.array(sol["lam_g"]).ravel(), lam_x=np.array(sol["lam_x"]).ravel(),
-        compiled=comp, history={k: np.asarray(v, dtype=float) for k, v in
-                                stats.get("iterations", {}).items()},
+        checks=attempt("checks", lambda: checks(nlp, w, tr), Checks.unavailable()),
+        lam=attempt("multipliers", lambda: multipliers_at_nodes(nlp, tr),
+                    np.full((nlp.dae.nc, tr.t.size), np.nan)),
+        forces=attempt("forces", lambda: force_report(nlp.dae, tr, nlp.scheme.b), None)
+        if m.mech is not None else None,
+        outputs=attempt("outputs", lambda: evaluate_outputs(nlp, tr), {}),
+        pmp=attempt("pmp", lambda: pmp_report(nlp, tr, w, lam_g, lam_x), None),
+        w=w, lam_g=lam_g, lam_x=lam_x, compiled=comp,
+        history={k: np.asarray(v, dtype=float) for k, v in stats.get("iterations", {}).items()},
         timing=_timing(stats, solve_time, derivatives),
-        warm_start=None if warm is None else warm.source)
+        warm_start=None if warm is None else warm.source, analysis_errors=tuple(errors))
 
 
 def _timing(stats: dict, solve_time: float, derivatives: dict) -> dict:

@@ -57,25 +57,39 @@ def interpolate_onto(nlp, w0: np.ndarray, t: np.ndarray, x: np.ndarray,
 
 
 def warm_start(nlp, results_dir: str | Path) -> WarmStart:
-    """The starting point that ``results_dir`` (an ``ocp solve`` output) gives ``nlp``."""
-    path = Path(results_dir) / "solution.npz"
-    if not path.is_file():
-        raise OcpError(f"--warm-start: no solution.npz in {results_dir}")
+    """The starting point that ``results_dir`` (an ``ocp solve`` output) gives ``nlp``.
+    Refused (input error): a directory that is not a whole results bundle of one run, a
+    solution of another problem (name, states or controls), arrays of the wrong shape, and
+    non-finite values (a start Ipopt would stop on at once)."""
+    from .bundle import read_results
     m = nlp.dae.model
-    with np.load(path) as z:
-        data = {k: z[k] for k in z.files}
+    summary, data = read_results(results_dir)
+    where = str(results_dir)
+    if summary["problem"] != m.name:
+        raise OcpError(f"--warm-start: a solution of '{summary['problem']}', not of "
+                       f"'{m.name}'", file=where)
     missing = [n for n in (*m.state_names, *m.control_names) if n not in data]
     if missing:
-        raise OcpError(f"--warm-start: {path} has no {', '.join(missing)}: "
-                       "is it a solution of this problem?")
-    w_old = data.get("nlp/w")
-    if w_old is not None and w_old.size == nlp.w0.size and \
-            data.get("nlp/lam_g", np.zeros(0)).size == nlp.lbg.size:
-        return WarmStart(np.clip(w_old, nlp.lbx, nlp.ubx), data["nlp/lam_g"],
-                         data["nlp/lam_x"], "same mesh")
+        raise OcpError(f"--warm-start: no {', '.join(missing)} in solution.npz: "
+                       "is it a solution of this problem?", file=where)
     t = data["t"]
-    x = np.array([data[n] for n in m.state_names])
-    u = np.array([data[n] for n in m.control_names]).reshape(m.nu, -1)
+    K = t.size
+    if K < 2 or not np.all(np.diff(t) > 0):
+        raise OcpError("--warm-start: the node times are not increasing", file=where)
+    for n in (*m.state_names, *m.control_names):
+        if data[n].shape != (K,):
+            raise OcpError(f"--warm-start: '{n}' has shape {data[n].shape}, not ({K},)",
+                           file=where)
+    x = np.array([data[n] for n in m.state_names]).reshape(m.nx, K)
+    u = np.array([data[n] for n in m.control_names]).reshape(m.nu, K)
+    if not (np.isfinite(t).all() and np.isfinite(x).all() and np.isfinite(u).all()):
+        raise OcpError("--warm-start: the solution has non-finite values", file=where)
+    w_old, lam_g = data.get("nlp/w"), data.get("nlp/lam_g")
+    if w_old is not None and lam_g is not None and w_old.shape == nlp.w0.shape and \
+            lam_g.shape == nlp.lbg.shape and data.get("nlp/lam_x", w_old).shape == w_old.shape \
+            and all(np.isfinite(a).all() for a in (w_old, lam_g, data["nlp/lam_x"])):
+        return WarmStart(np.clip(w_old, nlp.lbx, nlp.ubx), lam_g, data["nlp/lam_x"],
+                         "same mesh")
     w0 = nlp.w0.copy()
     if nlp.w_index["tf"].size:   # a free final time starts from the previous one
         w0[nlp.w_index["tf"]] = t[-1]

@@ -74,7 +74,7 @@ def test_ipopt_opt_in_the_working_directory_is_ignored(tmp_path):
     s0 = json.loads((tmp_path / "clean" / "summary.json").read_text())
     assert s["status"] == "optimal" and s["iterations"] == s0["iterations"]
     assert not (work / "opt_read.txt").exists()
-    assert s["timing"]["ipopt_options"]["option_file_name"] == ""
+    assert s["ipopt_options"]["option_file_name"] == ""
 
 
 @pytest.mark.parametrize("body, line, key, words", [
@@ -159,7 +159,7 @@ def test_valid_options_reach_ipopt_and_are_recorded(tmp_path, monkeypatch):
     assert eff == {"max_iter": 200, "max_wall_time": 60.0, "mu_strategy": "adaptive",
                    "honor_original_bounds": "yes", "mumps_pivtol": 1e-4, "tol": 1e-8,
                    "sb": "yes", "print_level": 0, "option_file_name": ""}
-    assert r.summary()["timing"]["ipopt_options"] == eff
+    assert r.summary()["ipopt_options"] == eff
     out = tmp_path / "res"
     assert _cli("--out", str(out)).returncode == 0
     warm = solve(cfg, quiet=True, warm_start_from=out)   # the same NLP: primal-dual start

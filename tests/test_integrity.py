@@ -1,0 +1,259 @@
+"""Results are never lost or mixed (issue 12, findings 3, 4, 6 and 8): one bundle per run,
+--out checked before the build, post-solve failures recorded, honest checks, corrupt or
+foreign result files refused."""
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import textwrap
+import time
+import zipfile
+
+import numpy as np
+import pytest
+
+from ocp import cli
+from ocp.bundle import read_results
+
+HAGER = ["--set", "transcription.intervals=8", "--set", "solver.codegen=off", "--quiet"]
+
+# a pendulum in Cartesian coordinates with its rod constraint written twice: Jc has rank 1 of
+# 2, so Jc M^-1 Jc' is singular, the first evaluation of the KKT dynamics is NaN and the force
+# report's solve fails
+DEPENDENT = textwrap.dedent("""\
+    name: pendulum_twice
+    mechanics:
+      coordinates: [x, y]
+      kinetic_energy: "0.5*(x_dot^2 + y_dot^2)"
+      potential_energy: "9.81*y"
+      constraints:
+        rod: "x^2 + y^2 - 1"
+        rod_again: "2*(x^2 + y^2 - 1)"
+      generalized_forces: {x: "u*(-y)", y: "u*x"}
+    states:
+      x: {initial: 0, guess: 0}
+      y: {initial: -1, guess: -1}
+    controls:
+      u: {bounds: [-5, 5]}
+    time: {final: 1}
+    objective: {running: "u^2"}
+    final_constraints:
+      up: "x == 1"
+    """)
+
+
+def _ocp(*args, cwd=None, timeout=300, env=None):
+    return subprocess.run([sys.executable, "-m", "ocp", *args], capture_output=True,
+                          text=True, timeout=timeout, cwd=cwd, env=env)
+
+
+@pytest.fixture(scope="module")
+def two_runs(tmp_path_factory, root):
+    """Two finished hager solves (8 and 12 intervals) in their own results directories."""
+    base = tmp_path_factory.mktemp("runs")
+    for name, n in (("a", 8), ("b", 12)):
+        p = _ocp("solve", str(root / "configs/hager.yaml"), "--out", str(base / name),
+                 *HAGER, "--set", f"transcription.intervals={n}")
+        assert p.returncode == 0, p.stderr
+    return base
+
+
+def _copy(src, dst):
+    shutil.copytree(src, dst)
+    return dst
+
+
+def test_summary_and_solution_carry_one_run_id(two_runs):
+    """summary.json and solution.npz of a run name the same run id, another run's differ."""
+    sa, za = read_results(two_runs / "a")
+    sb, _ = read_results(two_runs / "b")
+    assert sa["run_id"] == str(np.load(two_runs / "a/solution.npz")["run_id"])
+    assert sa["run_id"] != sb["run_id"] and len(sa["run_id"]) == 32
+
+
+def test_a_mixed_pair_is_refused_by_plot_and_warm_start(two_runs, tmp_path, root):
+    """solution.npz of run b next to summary.json of run a (what two separate renames left
+    after a failed second write) is an input error for `plot` and `--warm-start`."""
+    mixed = _copy(two_runs / "a", tmp_path / "mixed")
+    shutil.copy(two_runs / "b/solution.npz", mixed / "solution.npz")
+    for args in (("plot", str(mixed)),
+                 ("solve", str(root / "configs/hager.yaml"), "--out", str(tmp_path / "o"),
+                  *HAGER, "--warm-start", str(mixed))):
+        p = _ocp(*args)
+        assert p.returncode == 2 and "different runs" in p.stderr, p.stderr
+        assert "Traceback" not in p.stderr
+
+
+def test_a_failed_write_leaves_the_previous_run_whole(two_runs, tmp_path, monkeypatch, root):
+    """When writing the new bundle fails half-way (solution.npz written, summary.json not),
+    the results directory still holds the whole previous run, nothing of the new one, and
+    no staging directory is left behind; the run is saved elsewhere and the exit code is 2."""
+    import ocp.report
+    out = _copy(two_runs / "a", tmp_path / "out")
+    before = {f: (out / f).read_bytes() for f in ("summary.json", "solution.npz")}
+    real = ocp.report.summary_json
+    calls = []
+
+    def failing(summary):
+        calls.append(1)
+        if len(calls) == 1:
+            raise OSError(28, "No space left on device")
+        return real(summary)
+    monkeypatch.setattr(ocp.report, "summary_json", failing)
+    code = cli.main(["solve", str(root / "configs/hager.yaml"), "--out", str(out), *HAGER])
+    assert code == 2
+    assert {f: (out / f).read_bytes() for f in before} == before
+    assert [p.name for p in tmp_path.iterdir()] == ["out"]
+    read_results(out)   # still a consistent pair
+
+
+def test_out_that_is_a_file_is_refused_before_the_build(tmp_path, root):
+    """--out naming a regular file fails at once (exit 2, no solve, no traceback), as does
+    --out under a file and --out naming a non-empty directory that is not a results
+    directory (it would be replaced)."""
+    f = tmp_path / "file"
+    f.write_text("keep me")
+    other = tmp_path / "mine"
+    other.mkdir()
+    (other / "thesis.tex").write_text("keep me too")
+    for out, msg in ((f, "not a directory"), (f / "sub", "cannot create"),
+                     (other, "not an ocp results directory")):
+        start = time.perf_counter()
+        p = _ocp("solve", str(root / "configs/golf_swing.yaml"), "--out", str(out), "--quiet")
+        assert p.returncode == 2 and msg in p.stderr and "Traceback" not in p.stderr, p.stderr
+        assert time.perf_counter() - start < 20      # the golf swing was not solved
+    assert f.read_text() == "keep me" and (other / "thesis.tex").read_text() == "keep me too"
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root writes into read-only directories")
+def test_out_in_a_read_only_directory_is_refused(tmp_path, root):
+    """--out inside a directory without write permission is exit 2 before the build."""
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    ro.chmod(0o555)
+    p = _ocp("solve", str(root / "configs/hager.yaml"), "--out", str(ro / "out"), *HAGER)
+    assert p.returncode == 2 and "permission" in p.stderr
+
+
+def test_failed_post_solve_steps_are_recorded_and_the_iterate_saved(tmp_path):
+    """Dependent holonomic constraints: the KKT matrix is singular, so the dynamics are NaN
+    at the first iterate (Ipopt: invalid_number, exit 5) and the force report's solve fails.
+    The iterate is saved, the failure is listed under analysis_errors, and the checks are
+    recomputed from the model: the defects are NaN (null in summary.json, listed under
+    non_finite), not the 0 that Ipopt's last g reported."""
+    (tmp_path / "p.yaml").write_text(DEPENDENT)
+    (tmp_path / "c.yaml").write_text("problem: p.yaml\ntranscription: {intervals: 6}\n"
+                                     "solver: {codegen: off}\n")
+    p = _ocp("solve", str(tmp_path / "c.yaml"), "--out", str(tmp_path / "out"), "--quiet")
+    assert p.returncode == 5, p.stderr
+    assert "Traceback" not in p.stderr
+    s, sol = read_results(tmp_path / "out")
+    steps = {e["step"] for e in s["analysis_errors"]}
+    assert "forces" in steps and all(e["error"] for e in s["analysis_errors"])
+    assert s["max_defect"] is None and s["non_finite"]["max_defect"] == "nan"
+    assert "max defect                     nan" in p.stdout
+    assert sol["nlp/w"].size and np.isfinite(sol["x"]).all()
+
+
+def test_plots_hold_only_this_runs_figures_and_never_follow_symlinks(two_runs, tmp_path):
+    """An old figure in plots/ is gone after a new drawing and not embedded in report.html;
+    a symlink planted at plots/states.png or at report.html is replaced, its target never
+    written."""
+    d = _copy(two_runs / "a", tmp_path / "d")
+    (d / "plots").mkdir()
+    (d / "plots/stale_mechanism.png").write_bytes(b"\x89PNG old run")
+    victim = tmp_path / "victim"
+    victim.write_text("precious")
+    os.symlink(victim, d / "plots/states.png")
+    os.symlink(victim, d / "report.html")
+    p = _ocp("plot", str(d), "--what", "states")
+    assert p.returncode == 0, p.stderr
+    assert victim.read_text() == "precious"
+    assert sorted(x.name for x in (d / "plots").iterdir()) == ["states.png"]
+    assert not (d / "report.html").is_symlink()
+    page = (d / "report.html").read_text()
+    assert "stale_mechanism" not in page and page.count("<img") == 1
+
+
+@pytest.mark.parametrize("umask, file_mode, dir_mode", [(0o022, 0o644, 0o755),
+                                                       (0o077, 0o600, 0o700)])
+def test_permissions_follow_the_umask(tmp_path, root, umask, file_mode, dir_mode):
+    """The results directory and its files get 0777/0666 less the umask, like any tool's
+    (the staging directory's private 0700 does not leak into the result)."""
+    out = tmp_path / "out"
+    p = subprocess.run(f"umask {umask:03o}; exec {sys.executable} -m ocp solve "
+                       f"{root / 'configs/hager.yaml'} --out {out} {' '.join(HAGER)}",
+                       shell=True, capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert out.stat().st_mode & 0o777 == dir_mode
+    for f in ("summary.json", "solution.npz"):
+        assert (out / f).stat().st_mode & 0o777 == file_mode
+
+
+def _declaring_4gb(path, run_id):
+    """An npz whose 't' member declares 2^29 float64 values (4 GiB) but holds 16 bytes."""
+    header = {"descr": "<f8", "fortran_order": False, "shape": (2**29,)}
+    with zipfile.ZipFile(path, "w") as z:
+        import io
+        buf = io.BytesIO()
+        np.lib.format.write_array_header_1_0(buf, header)
+        z.writestr("t.npy", buf.getvalue() + b"\0" * 16)
+        buf = io.BytesIO()
+        np.lib.format.write_array(buf, np.array(run_id))
+        z.writestr("run_id.npy", buf.getvalue())
+
+
+@pytest.mark.parametrize("damage", ["truncated npz", "garbage summary", "4 GB declared",
+                                    "pickled object", "missing t"])
+def test_corrupt_results_are_input_errors(two_runs, tmp_path, root, damage):
+    """A truncated solution.npz, a summary.json that is not JSON, an npz declaring a 4 GB
+    array, an object array (pickle) and an npz without 't' are refused with exit 2 and a
+    message by `plot`, `--warm-start` and `inspect --solution`; nothing is allocated."""
+    d = _copy(two_runs / "a", tmp_path / "d")
+    run_id = json.loads((d / "summary.json").read_text())["run_id"]
+    if damage == "truncated npz":
+        data = (d / "solution.npz").read_bytes()
+        (d / "solution.npz").write_bytes(data[: len(data) // 2])
+    elif damage == "garbage summary":
+        (d / "summary.json").write_text("{not json")
+    elif damage == "4 GB declared":
+        _declaring_4gb(d / "solution.npz", run_id)
+    elif damage == "pickled object":
+        np.savez(d / "solution.npz", t=np.array([object()], dtype=object),
+                 run_id=np.array(run_id))
+    else:
+        np.savez(d / "solution.npz", x=np.zeros(3), run_id=np.array(run_id))
+    for args in (("plot", str(d)),
+                 ("solve", str(root / "configs/hager.yaml"), "--out", str(tmp_path / "o"),
+                  *HAGER, "--warm-start", str(d)),
+                 ("inspect", str(root / "problems/four_bar.yaml"), "--solution", str(d))):
+        p = _ocp(*args, timeout=60)
+        assert p.returncode == 2 and "Traceback" not in p.stderr, (args, p.stderr)
+        assert str(d) in p.stderr
+
+
+def test_warm_start_from_another_problem_is_refused(two_runs, tmp_path, root):
+    """A solution of lqr_scalar (another problem, same state name x and control u) does not
+    start a hager solve: exit 2 naming both problems."""
+    lqr = tmp_path / "lqr"
+    p = _ocp("solve", str(root / "configs/lqr_scalar.yaml"), "--out", str(lqr), *HAGER)
+    assert p.returncode == 0, p.stderr
+    p = _ocp("solve", str(root / "configs/hager.yaml"), "--out", str(tmp_path / "o"), *HAGER,
+             "--warm-start", str(lqr))
+    assert p.returncode == 2 and "lqr_scalar" in p.stderr and "hager" in p.stderr, p.stderr
+
+
+def test_ipopt_log_is_written_inside_the_results(tmp_path, root):
+    """--ipopt-log is the one way Ipopt writes a file: DIR/ipopt.log, part of the bundle,
+    recorded by its name in summary.json's ipopt_options."""
+    out = tmp_path / "out"
+    p = _ocp("solve", str(root / "configs/hager.yaml"), "--out", str(out), *HAGER,
+             "--ipopt-log")
+    assert p.returncode == 0, p.stderr
+    assert "This is Ipopt version" in (out / "ipopt.log").read_text()
+    s, _ = read_results(out)
+    assert s["ipopt_options"]["output_file"] == "ipopt.log"
+    assert s["ipopt_options"]["option_file_name"] == ""
