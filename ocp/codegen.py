@@ -234,7 +234,11 @@ def compile_functions(make, names: list[str], key: str, on_compile=None,
             finally:   # dlopen keeps the mapping: nothing is left behind
                 shutil.rmtree(tmp, ignore_errors=True)
     except OSError as exc:   # an unwritable cache directory, a vanished compiler
-        raise CodegenUnavailable(f"cannot build in {d}: {exc}") from None
+        where = d if distrust is None else "a temporary directory"
+        raise CodegenUnavailable(f"cannot build in {where}: {exc}") from None
+    except RuntimeError as exc:   # CasADi refused the fresh library
+        detail = " ".join(str(exc).split())[:200]
+        raise CodegenUnavailable(f"cannot load the compiled library: {detail}") from None
 
 
 def _build_cached(functions: list, names, cc: str, d: Path, entry: Path,

@@ -226,6 +226,9 @@ def test_signal_during_a_compile_kills_the_compiler_and_cleans_up(root, tmp_path
     p.send_signal(sig)
     _, err = p.communicate(timeout=30)
     time.sleep(0.2)
-    assert not _processes_with(f"sleep{chr(0)}{tag}")
+    left = _processes_with(f"sleep{chr(0)}{tag}") + _processes_with(str(cc))
+    for pid in left:   # a failing run must not leave them behind either
+        os.kill(pid, signal.SIGKILL)
+    assert not left
     assert list(cache.iterdir()) == []
     assert "Traceback" not in err and p.returncode == code, err
