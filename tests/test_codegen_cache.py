@@ -232,3 +232,18 @@ def test_signal_during_a_compile_kills_the_compiler_and_cleans_up(root, tmp_path
     assert not left
     assert list(cache.iterdir()) == []
     assert "Traceback" not in err and p.returncode == code, err
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason="chown to another user needs root")
+def test_library_owned_by_another_user_is_not_loaded(root, tmp_path):
+    """A planted library (valid manifest) in our cache but owned by another uid is never
+    loaded: its constructor's marker never appears, it is replaced, the cost is right."""
+    cache, marker = tmp_path / "cache", tmp_path / "marker"
+    _plant(_entry(cache), marker, tmp_path)
+    os.chmod(cache, 0o700)
+    os.chown(_entry(cache) / "lib.so", 65534, 65534)
+    p, s = _cli(root, tmp_path / "out", cache)
+    assert p.returncode == 0, p.stderr
+    assert not marker.exists()
+    assert s["timing"]["codegen"] == "compiled" and abs(s["cost"] - HAGER_8) < 1e-10
+    assert (_entry(cache) / "lib.so").stat().st_uid == os.getuid()
