@@ -157,11 +157,15 @@ def _solve(args) -> int:
 
     from .bundle import Bundle
     from .config import load_config
+    from .signals import raising
     from .report import refinement_table, summary_table, write_result
     from .solve import solve
 
     config = load_config(args.config, args.overrides)
-    with Bundle(args.out or config.output) as bundle:   # --out checked before the build
+    # a signal while building or compiling unwinds (the staged bundle removed, exit 130/143);
+    # once Ipopt runs it stops Ipopt at the next iterate, and the run is still written
+    # (ocp.signals)
+    with raising() as signals, Bundle(args.out or config.output) as bundle:   # --out first
         if args.ipopt_log:   # the one place Ipopt writes a file: inside this run's bundle
             config = dataclasses.replace(config, ipopt_log=bundle.path / "ipopt.log")
         result = solve(config, quiet=args.quiet, verbose=args.verbose,
@@ -181,6 +185,9 @@ def _solve(args) -> int:
     print(f"  results written to {out}/summary.json and {out}/solution.npz")
     if figures:
         print(f"  figures: {', '.join(str(out / p) for p in figures)}")
+    if signals.pending:   # after Ipopt had finished: the run is written, the exit says why
+        print(f"ocp: interrupted ({signals.pending}) after the solve", file=sys.stderr)
+        return 143 if signals.pending == "SIGTERM" else EXIT_INTERRUPT
     if not result.success:
         print(f"ocp: {result.message}", file=sys.stderr)
         return exit_code(result.status)

@@ -33,7 +33,7 @@ from pathlib import Path
 
 import casadi as ca
 
-from .errors import Interrupted
+from .signals import raising
 
 FLAGS = ("-O1", "-fPIC", "-shared")
 """Compiler flags: -O1 compiles the large generated expressions several times faster than
@@ -57,6 +57,7 @@ COMPILE_BRANCH_COEFF, COMPILE_BRANCH_POWER = 1.1e-9, 1.55
 SAVING_S_PER_INSTRUCTION = 4.3e-9
 ITERATIONS = 100
 FREE_COMPILE_S = 5.0   # auto compiles whatever is estimated to take less than this
+REUSE = 3              # solves of one model that a cached library is expected to serve
 
 STALE_TMP_S = 3600.0   # .tmp-* build directories older than this are a killed build's
 _warned: set = set()
@@ -225,7 +226,7 @@ def compile_functions(make, names: list[str], key: str, on_compile=None,
         on_compile(f"cached as {entry}" if distrust is None
                    else "in a private temporary directory")
     try:
-        with _signals_raise():
+        with raising():
             if distrust is None:
                 return _build_cached(functions, names, cc, d, entry, key), "compiled"
             tmp = tempfile.mkdtemp(prefix="ocp-")
@@ -326,30 +327,6 @@ def _kill_group(proc) -> None:
             pass
 
 
-class _signals_raise:
-    """While compiling (main thread only), SIGINT and SIGTERM raise Interrupted."""
-
-    def __enter__(self):
-        import signal
-        import threading
-        self.previous = {}
-        if threading.current_thread() is threading.main_thread():
-            for sig in (signal.SIGINT, signal.SIGTERM):
-                self.previous[sig] = signal.signal(sig, self._raise)
-        return self
-
-    @staticmethod
-    def _raise(signum, frame):
-        import signal
-        raise Interrupted(signal.Signals(signum).name)
-
-    def __exit__(self, *exc):
-        import signal
-        for sig, handler in self.previous.items():
-            signal.signal(sig, signal.SIG_DFL if handler is None else handler)
-        return False
-
-
 def estimate_compile_s(instructions: int, branch_work: float) -> float:
     """gcc -O1 seconds for code of ``instructions`` SX instructions and ``branch_work``
     (sum of (input + output nonzeros) x work size), by the measured model above."""
@@ -363,10 +340,14 @@ def estimate_saving_s(instructions: int, evaluations: float) -> float:
 
 
 def decide(compile_s: float, saving_s: float) -> str | None:
-    """None to compile, else why not ("auto: compile ~89 s > saving ~0.3 s")."""
-    if compile_s <= FREE_COMPILE_S or compile_s <= saving_s:
+    """None to compile, else why not ("auto: compile ~89 s > saving ~0.9 s x 3 solves").
+    The library is cached per model, so it serves every later solve of the model on any
+    mesh: a compile repaid within REUSE solves is worth it (the golf swing: ~12 s against
+    ~6.7 s saved per solve)."""
+    if compile_s <= FREE_COMPILE_S or compile_s <= REUSE * saving_s:
         return None
-    return f"auto: compile ~{_secs(compile_s)} s > saving ~{_secs(saving_s)} s"
+    return (f"auto: compile ~{_secs(compile_s)} s > saving ~{_secs(saving_s)} s "
+            f"x {REUSE} solves")
 
 
 def auto_reason(functions: list[ca.Function], intervals: int) -> str | None:

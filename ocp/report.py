@@ -69,8 +69,9 @@ def save(result: Result, out_dir: str | Path, extra: dict | None = None) -> Path
 def _derivatives_line(t: dict) -> str:
     if not t:
         return "-"
+    how = str(t.get("codegen", "?"))
     where = {"compiled": "compiled C (now)", "cached": "compiled C (cache)",
-             "off": "SX"}.get(t.get("codegen"), t.get("codegen", "?"))
+             "off": "SX"}.get(how, f"SX; {how[5:-1]}" if how.startswith("off (") else how)
     scaled = {"bounds": "; scaled from the bounds", "none": "; unscaled"}.get(
         t.get("scaling"), "")
     return (f"{t.get('derivatives')} ({where}){scaled}; evaluations "

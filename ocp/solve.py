@@ -19,6 +19,7 @@ from .errors import OcpError, SolveFailed
 from .model import Model, compile_model
 from .options import effective, nlpsol_options, seal
 from .scaling import Scaling, make_scaling, scale_problem
+from .signals import stopping
 from .transcription import NLP, resolve_controls, transcribe
 
 if TYPE_CHECKING:  # the analysis modules load after the solve, when a result is built
@@ -231,27 +232,6 @@ class Result:
         return out
 
 
-def _install_stop_handlers(progress):
-    """SIGINT / SIGTERM during a solve stop Ipopt at its next iteration (the last iterate is
-    kept and reported as interrupted) instead of killing the process."""
-    import signal
-    import threading
-    if threading.current_thread() is not threading.main_thread():
-        return {}
-    previous = {}
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        def handler(signum, frame, name=signal.Signals(sig).name):
-            progress.stop_requested = name
-        previous[sig] = signal.signal(sig, handler)
-    return previous
-
-
-def _restore_handlers(previous):
-    import signal
-    for sig, h in previous.items():
-        signal.signal(sig, h)
-
-
 def model_warnings(nlp: NLP) -> list[str]:
     """Checks at the initial guess (projected onto the invariants), before Ipopt starts:
     a mass matrix that is not positive definite, constraints that are not independent
@@ -385,13 +365,10 @@ def solve_nlp(comp: Compiled, w0, lbx, ubx, quiet: bool = False,
         nlp, config, opts, scaling,
         None if quiet else lambda msg: print(f"ocp: {msg}", file=sys.stderr, flush=True))
     comp = Compiled(comp.config, comp.model, nlp, comp.build_time_s + time.perf_counter() - start)
-    previous = _install_stop_handlers(progress)   # from here on, a signal stops Ipopt
     start = time.perf_counter()
-    try:
+    with stopping(progress):   # a signal stops Ipopt at its next iteration, iterate kept
         sol = scaling.solution(solver(**scaling.solver_inputs(w0, lbx, ubx, nlp.lbg, nlp.ubg,
                                                               **duals)))
-    finally:
-        _restore_handlers(previous)
     solve_time = time.perf_counter() - start
     progress.close()
     stats = solver.stats()

@@ -166,6 +166,9 @@ def test_cost_model_picks_sx_for_a_large_cheap_linear_model():
     assert reason is not None and reason.startswith("auto: compile ~1") and "> saving ~0." in reason
     assert codegen.decide(codegen.estimate_compile_s(130290, 1.55e6),
                           codegen.estimate_saving_s(130290, 2000 * codegen.ITERATIONS)) is None
+    # the shipped golf swing (120 intervals): ~12 s of gcc, repaid within REUSE solves
+    assert codegen.decide(codegen.estimate_compile_s(130290, 1.55e6),
+                          codegen.estimate_saving_s(130290, 120 * codegen.ITERATIONS)) is None
     assert codegen.decide(codegen.estimate_compile_s(3320, 16359),
                           codegen.estimate_saving_s(3320, 50 * codegen.ITERATIONS)) is None
 
@@ -207,7 +210,8 @@ def _processes_with(word: str) -> list[int]:
 def test_signal_during_a_compile_kills_the_compiler_and_cleans_up(root, tmp_path, sig, code):
     """SIGTERM (or SIGINT) to `ocp solve` while the compiler runs (a fake slow $CC) kills the
     compiler's process group and removes the build directory: no compiler process left, no
-    .tmp-* or entry in the cache, one-line message, exit 143 (130), no traceback."""
+    .tmp-* or entry in the cache, no staged results, one-line message, exit 143 (130), no
+    traceback."""
     started, tag = tmp_path / "started", f"{61 + sig / 1000:.3f}"
     cc = tmp_path / "slowcc"
     cc.write_text(f"#!/bin/sh\ntouch {started}\nsleep {tag}\nexec gcc \"$@\"\n")
@@ -231,6 +235,8 @@ def test_signal_during_a_compile_kills_the_compiler_and_cleans_up(root, tmp_path
         os.kill(pid, signal.SIGKILL)
     assert not left
     assert list(cache.iterdir()) == []
+    # the run's staged results bundle is removed too, and no results directory appears
+    assert sorted(x.name for x in tmp_path.iterdir()) == ["cache", "slowcc", "started"]
     assert "Traceback" not in err and p.returncode == code, err
 
 
