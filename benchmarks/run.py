@@ -71,8 +71,9 @@ def child(variant: str, name: str, N: int) -> dict:
     else:
         sys.path.insert(0, str(ROOT))
         import ocp
-        from ocp.scaling import make_scaling
-        from ocp.solve import compile_config, ipopt_options, make_solver
+        from ocp.nlp.scaling import make_scaling
+        from ocp.nlp.build import compile_config
+        from ocp.solver.ipopt import ipopt_options, make_solver
         t0 = time.perf_counter()
         sets = [f"transcription.intervals={N}", "transcription.method=hermite-simpson",
                 "transcription.controls=node"]

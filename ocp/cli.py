@@ -78,7 +78,7 @@ def _plot(args) -> int:
     from pathlib import Path
 
     from .errors import OcpError
-    from .plots import FIGURES, compare_results, plot_results
+    from .output.plots import FIGURES, compare_results, plot_results
 
     if len(args.results) > 1:
         for p in compare_results(args.results, args.format, args.out):
@@ -96,7 +96,7 @@ def _plot(args) -> int:
 def _schema(args) -> int:
     import json
 
-    from .schema import config_schema, problem_schema
+    from .frontend.schema import config_schema, problem_schema
     print(json.dumps(problem_schema() if args.kind == "problem" else config_schema(), indent=1))
     return EXIT_OK
 
@@ -105,15 +105,15 @@ def _inspect(args) -> int:
     import json
 
     from .errors import OcpError
-    from .geometry import inspect
-    from .spec import load_problem
+    from .analysis.geometry import inspect
+    from .frontend.spec import load_problem
 
     spec = load_problem(args.problem)
     if spec.mechanics is None:
         raise OcpError("inspect needs a mechanics problem (mechanics: ...)", file=args.problem)
     solution = None
     if args.solution:
-        from .bundle import read_results
+        from .output.bundle import read_results
         summary, solution = read_results(args.solution)
         if summary["problem"] != spec.name:
             raise OcpError(f"--solution is a solution of '{summary['problem']}', not of "
@@ -155,11 +155,11 @@ def _inspect(args) -> int:
 def _solve(args) -> int:
     import dataclasses
 
-    from .bundle import Bundle
-    from .config import load_config
+    from .output.bundle import Bundle
+    from .frontend.config import load_config
     from .signals import raising
-    from .report import refinement_table, summary_table, write_result
-    from .solve import solve
+    from .output.report import refinement_table, summary_table, write_result
+    from .solver.driver import solve
 
     config = load_config(args.config, args.overrides)
     # a signal while building or compiling unwinds (the staged bundle removed, exit 130/143);
@@ -196,8 +196,8 @@ def _solve(args) -> int:
 
 def _refine(result, bundle, quiet: bool, errors: list) -> dict:
     """The structure refinement's summary, its solve written to the bundle's refined/."""
-    from .refine import RefinementNotApplicable, refine_structure
-    from .report import write_result
+    from .solver.refine import RefinementNotApplicable, refine_structure
+    from .output.report import write_result
     try:
         ref = refine_structure(result, quiet=quiet)
     except RefinementNotApplicable as exc:
@@ -213,7 +213,7 @@ def _refine(result, bundle, quiet: bool, errors: list) -> dict:
 def _figures(bundle) -> list:
     """Draw the figures into the staged bundle; paths relative to it. A figure that fails is
     not a reason to lose the run: the error is printed and the results still committed."""
-    from .plots import plot_results
+    from .output.plots import plot_results
     try:
         return [p.relative_to(bundle.path) for p in plot_results(bundle.path)]
     except Exception as exc:   # noqa: BLE001
@@ -228,7 +228,7 @@ def _rescue(result, exc: OSError, bundle) -> int:
     import tempfile
     from pathlib import Path
 
-    from .report import save
+    from .output.report import save
     where = Path(tempfile.mkdtemp(prefix=f"ocp-{result.problem}-")) / "results"
     try:
         save(result, where)

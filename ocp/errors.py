@@ -53,7 +53,7 @@ class Where:
 
 class Interrupted(KeyboardInterrupt):
     """SIGINT or SIGTERM during a step that cannot stop at an iterate (a C compilation, see
-    ocp.codegen): the step was cleaned up (compiler killed, temporary files removed) and
+    ocp.nlp.codegen): the step was cleaned up (compiler killed, temporary files removed) and
     abandoned. ``signal_name`` is "SIGINT" or "SIGTERM" (the CLI exits 130 or 143)."""
 
     def __init__(self, signal_name: str):

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 import ocp
-from ocp import codegen
-from ocp.assembly import nlp_functions
-from ocp.solve import compile_config
+from ocp.nlp import codegen
+from ocp.nlp.assembly import nlp_functions
+from ocp.nlp.build import compile_config
 
 CASES = [
     ("hager", ["transcription.method=radau", "transcription.intervals=6"]),

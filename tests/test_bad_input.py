@@ -87,7 +87,7 @@ def test_malformed_yaml_names_the_line_and_the_culprit(text, located, named):
     """Syntax errors are located at the line of the fault and name the offending character
     or alias (libyaml's own messages omit them, so the error is re-read with PyYAML's)."""
     from ocp.errors import OcpError
-    from ocp.yamlio import load_text
+    from ocp.frontend.yamlio import load_text
     with pytest.raises(OcpError) as exc:
         load_text(text, "f.yaml")
     assert str(exc.value).startswith(located) and named in str(exc.value), str(exc.value)

@@ -110,7 +110,7 @@ def test_hanging_pendulum_pivot_force_equals_weight(tmp_path, mode):
 def test_summary_reports_joint_forces_and_energy(solve_config, tmp_path):
     """summary.json of a bodies problem carries joint forces, the applied-force split and the
     energy balance; solution.npz the force arrays."""
-    from ocp.report import save
+    from ocp.output.report import save
     save(solve_config(REL), tmp_path)
     s = json.loads((tmp_path / "summary.json").read_text())
     assert set(s["mechanics"]["joint_forces"]) == {"crank_pivot", "elbow", "rocker_pivot", "closure"}

@@ -55,7 +55,7 @@ def test_set_overrides_transcription(root, tmp_path):
 def test_mechanics_solution_has_multipliers(root, solve_config, tmp_path):
     """For a mechanics problem solution.npz carries one multiplier array per named
     holonomic constraint (lam_loop_x, lam_loop_y) and summary.json the invariant drift."""
-    from ocp.report import save
+    from ocp.output.report import save
     r = solve_config("four_bar")
     save(r, tmp_path)
     sol = np.load(tmp_path / "solution.npz")

@@ -14,9 +14,9 @@ from pathlib import Path
 import pytest
 
 import ocp
-from ocp import codegen
-from ocp.assembly import nlp_functions
-from ocp.solve import compile_config
+from ocp.nlp import codegen
+from ocp.nlp.assembly import nlp_functions
+from ocp.nlp.build import compile_config
 
 HAGER_8 = 0.864164478771944   # hager at 8 Radau intervals (the analytic 0.8641644978 at N -> inf)
 SMALL = ["transcription.intervals=8"]
@@ -33,7 +33,7 @@ pytestmark = pytest.mark.skipif(codegen.compiler() is None, reason="no C compile
 
 def _key(name: str = "hager") -> str:
     """The cache key of the model's interval derivatives (as ocp.assembly computes it)."""
-    import ocp.assembly as assembly
+    import ocp.nlp.assembly as assembly
     nlp = compile_config(ocp.load_config(ROOT / f"configs/{name}.yaml", SMALL)).nlp
     return codegen.model_hash([nlp.functions["interval"]], Path(assembly.__file__).read_text())
 

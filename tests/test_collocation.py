@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ocp.collocation import scheme
+from ocp.transcription.collocation import scheme
 
 SCHEMES = [("trapezoidal", 3), ("hermite-simpson", 3)] + [("radau", d) for d in range(1, 8)]
 

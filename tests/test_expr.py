@@ -7,7 +7,7 @@ import casadi as ca
 import pytest
 
 from ocp.errors import OcpError, Where
-from ocp.expr import Scope, compile_expr, compile_number, compile_relation
+from ocp.frontend.expr import Scope, compile_expr, compile_number, compile_relation
 
 W = Where("p.yaml", 4, 7, "dynamics.v")
 x, y = ca.SX.sym("x"), ca.SX.sym("y")

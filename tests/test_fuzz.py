@@ -7,8 +7,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from ocp.errors import OcpError, Where
-from ocp.expr import Scope, compile_expr, compile_relation
-from ocp.spec import problem_from_text
+from ocp.frontend.expr import Scope, compile_expr, compile_relation
+from ocp.frontend.spec import problem_from_text
 
 W = Where("fuzz.yaml", 1, 1, "dynamics.x")
 x, y = ca.SX.sym("x"), ca.SX.sym("y")
@@ -71,7 +71,7 @@ GOOD = ("name: toy\nstates:\n  x: {initial: 0, final: 1}\ncontrols:\n  u: {bound
 def test_mutated_problem_files(pos, cut, insert):
     """A valid problem file with a span replaced by random text: the loader and model compiler
     accept it or raise OcpError (3000 mutated files per run)."""
-    from ocp.model import compile_model
+    from ocp.model.compile import compile_model
     text = GOOD[:pos] + insert + GOOD[pos + cut:]
     try:
         compile_model(problem_from_text(text, "mutated.yaml"))

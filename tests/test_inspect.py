@@ -86,7 +86,7 @@ def test_aligned_passive_links_detected(tmp_path):
 def test_inspect_along_solution(root, solve_config, tmp_path):
     """--solution DIR reports the smallest singular value of Jc over the solution's nodes; the
     four-bar crank-rocker stays regular (sigma_min > 0.1)."""
-    from ocp.report import save
+    from ocp.output.report import save
     save(solve_config("four_bar"), tmp_path)
     rep = _inspect(root / "problems/four_bar.yaml", "--solution", tmp_path)
     along = rep["along_solution"]

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from ocp import cli
-from ocp.bundle import read_results
+from ocp.output.bundle import read_results
 
 HAGER = ["--set", "transcription.intervals=8", "--set", "solver.codegen=off", "--quiet"]
 
@@ -91,10 +91,10 @@ def test_a_failed_write_leaves_the_previous_run_whole(two_runs, tmp_path, monkey
     """When writing the new bundle fails half-way (solution.npz written, summary.json not),
     the results directory still holds the whole previous run, nothing of the new one, and
     no staging directory is left behind; the run is saved elsewhere and the exit code is 2."""
-    import ocp.report
+    import ocp.output.report as report_module
     out = _copy(two_runs / "a", tmp_path / "out")
     before = {f: (out / f).read_bytes() for f in ("summary.json", "solution.npz")}
-    real = ocp.report.summary_json
+    real = report_module.summary_json
     calls = []
 
     def failing(summary):
@@ -102,7 +102,7 @@ def test_a_failed_write_leaves_the_previous_run_whole(two_runs, tmp_path, monkey
         if len(calls) == 1:
             raise OSError(28, "No space left on device")
         return real(summary)
-    monkeypatch.setattr(ocp.report, "summary_json", failing)
+    monkeypatch.setattr(report_module, "summary_json", failing)
     code = cli.main(["solve", str(root / "configs/hager.yaml"), "--out", str(out), *HAGER])
     assert code == 2
     assert {f: (out / f).read_bytes() for f in before} == before

@@ -12,15 +12,15 @@ import time
 import casadi as ca
 import pytest
 
-from ocp import limits
-from ocp.collocation import scheme
-from ocp.config import load_config
-from ocp.dae import build_dae
+from ocp.nlp import limits
+from ocp.transcription.collocation import scheme
+from ocp.frontend.config import load_config
+from ocp.dae.index1 import build_dae
 from ocp.errors import OcpError, Where
-from ocp.expr import Scope, compile_expr
-from ocp.model import compile_model
-from ocp.transcription import resolve_controls, transcribe
-from ocp.yamlio import MAX_FILE_BYTES, load_file, read_text
+from ocp.frontend.expr import Scope, compile_expr
+from ocp.model.compile import compile_model
+from ocp.transcription.direct import resolve_controls, transcribe
+from ocp.frontend.yamlio import MAX_FILE_BYTES, load_file, read_text
 
 from test_bad_input import GOOD
 
@@ -108,7 +108,7 @@ def test_estimate_counts_the_nlp_that_is_built(root, name, over):
     """The estimate's variables and constraints are exactly those of the NLP transcribe
     builds, and its nonzero bounds are at least the real Jacobian and Hessian nonzeros
     (interval assembly), for several schemes and control modes."""
-    from ocp.assembly import nlp_functions
+    from ocp.nlp.assembly import nlp_functions
     dae, sc, controls = _built(root, name, **over)
     N = 7
     est = limits.estimate(dae, sc, N, controls)

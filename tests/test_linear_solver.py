@@ -2,7 +2,7 @@
 import pytest
 
 import ocp
-from ocp.solve import ipopt_options
+from ocp.solver.ipopt import ipopt_options
 
 
 def _golf(pivtol=None, scaling="none"):

@@ -5,9 +5,9 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from ocp.mechanics import coriolis_matrix
-from ocp.model import compile_model
-from ocp.spec import load_problem, problem_from_text
+from ocp.model.mechanics import coriolis_matrix
+from ocp.model.compile import compile_model
+from ocp.frontend.spec import load_problem, problem_from_text
 
 DOUBLE_PENDULUM = """
 name: double_pendulum
@@ -197,7 +197,8 @@ def test_model_warnings_before_solving(tmp_path):
     """Before Ipopt starts: the flattened four-bar's guess (rank Jc = 1 < c = 2) is reported as
     dependent constraints; a regular problem gets no warning."""
     import ocp
-    from ocp.solve import compile_config, model_warnings
+    from ocp.nlp.build import compile_config
+    from ocp.solver.driver import model_warnings
     from test_inspect import RHOMBUS
     (tmp_path / "p.yaml").write_text(RHOMBUS)
     (tmp_path / "c.yaml").write_text("problem: p.yaml\ntranscription: {intervals: 4}\n")

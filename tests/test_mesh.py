@@ -6,7 +6,7 @@ import pytest
 
 import ocp
 from ocp.errors import OcpError
-from ocp.mesh import local_errors, split
+from ocp.solver.mesh import local_errors, split
 
 
 def test_split_follows_the_error_model():

@@ -10,10 +10,13 @@ import jsonschema
 import pytest
 
 import ocp
-from ocp import options
+from ocp.frontend import options
 from ocp.errors import OcpError
-from ocp.scaling import make_scaling
-from ocp.solve import compile_config, ipopt_options, make_solver, solve
+from ocp.nlp.scaling import make_scaling
+from ocp.nlp.build import compile_config
+from ocp.solver.ipopt import ipopt_options, make_solver
+from ocp.solver.driver import solve
+from ocp.output.serialise import summary
 
 from conftest import ROOT
 
@@ -159,7 +162,7 @@ def test_valid_options_reach_ipopt_and_are_recorded(tmp_path, monkeypatch):
     assert eff == {"max_iter": 200, "max_wall_time": 60.0, "mu_strategy": "adaptive",
                    "honor_original_bounds": "yes", "mumps_pivtol": 1e-4, "tol": 1e-8,
                    "sb": "yes", "print_level": 0, "option_file_name": ""}
-    assert r.summary()["ipopt_options"] == eff
+    assert summary(r)["ipopt_options"] == eff
     out = tmp_path / "res"
     assert _cli("--out", str(out)).returncode == 0
     warm = solve(cfg, quiet=True, warm_start_from=out)   # the same NLP: primal-dual start
@@ -188,7 +191,7 @@ def test_schema_lists_the_allowed_options_with_types():
     """The config JSON Schema's solver.ipopt has exactly the allowed names
     (additionalProperties false) with their types and ranges: output_file, max_iter 2**31,
     a negative tol and a wrong choice fail; the shipped fuller options and yes/true pass."""
-    from ocp.schema import config_schema
+    from ocp.frontend.schema import config_schema
     schema = config_schema()
     ipopt = schema["properties"]["solver"]["properties"]["ipopt"]
     assert set(ipopt["properties"]) == set(options.ALLOWED)

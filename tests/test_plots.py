@@ -6,7 +6,7 @@ import sys
 
 import pytest
 
-from ocp.report import save
+from ocp.output.report import save
 
 
 @pytest.fixture(scope="module")
@@ -31,7 +31,7 @@ def test_plot_command_writes_figures(catalyst_dir):
 def test_figures_have_labels_lines_and_arc_shading(catalyst_dir, solve_config):
     """States: one axis per state, each with one line and x/y labels with units; controls: the
     shaded spans equal the classified arcs (upper, singular, lower) one-to-one."""
-    from ocp.plots import make_figures
+    from ocp.output.plots import make_figures
     figs = make_figures(catalyst_dir)
     axes = [a for a in figs["states"].axes if a.get_visible()]
     assert len(axes) == 2
@@ -56,7 +56,7 @@ def test_mechanism_strip_and_gif(solve_config, tmp_path):
     (Pillow writer), tracing the point that travels farthest."""
     from PIL import Image
 
-    from ocp.plots import plot_results
+    from ocp.output.plots import plot_results
     save(solve_config("four_bar_bodies_relative"), tmp_path)
     paths = {p.name for p in plot_results(tmp_path, ["mechanism"])}
     assert paths == {"mechanism.png", "mechanism.gif", "report.html"}
@@ -72,7 +72,7 @@ def test_report_html_is_self_contained(solve_config, tmp_path):
     the Pontryagin table and the arcs; the constraint-violation figure exists for mechanisms."""
     import re
 
-    from ocp.plots import plot_results
+    from ocp.output.plots import plot_results
     save(solve_config("four_bar"), tmp_path)
     paths = plot_results(tmp_path)
     page = (tmp_path / "report.html").read_text()
@@ -84,7 +84,7 @@ def test_report_html_is_self_contained(solve_config, tmp_path):
 
 def test_compare_runs_overlay(solve_config, tmp_path):
     """`ocp plot DIR1 DIR2` overlays the runs: one line per run on each axis, with a legend."""
-    from ocp.plots import compare_results
+    from ocp.output.plots import compare_results
     a, b = tmp_path / "a", tmp_path / "b"
     save(solve_config("hager", "transcription.intervals=4"), a)
     save(solve_config("hager", "transcription.method=trapezoidal"), b)
@@ -99,7 +99,7 @@ def test_reference_overlay(solve_config, tmp_path):
     nodes and drawn dashed beside the solution; they agree with it (costate to 1e-6)."""
     import numpy as np
 
-    from ocp.plots import make_figures
+    from ocp.output.plots import make_figures
     r = solve_config("hager")
     save(r, tmp_path)
     sol = np.load(tmp_path / "solution.npz")
@@ -118,7 +118,7 @@ def test_every_config_plots(solve_config, tmp_path, path):
     pixels, the report references each of them, mechanisms get the strip and the GIF."""
     import matplotlib.image as mpimg
 
-    from ocp.plots import plot_results
+    from ocp.output.plots import plot_results
     r = solve_config(path.stem)
     save(r, tmp_path)
     paths = plot_results(tmp_path)

@@ -159,7 +159,7 @@ def test_fuller_chattering_reported(solve_config):
 def test_summary_has_pmp_and_arcs(solve_config, tmp_path):
     """summary.json: `pmp` maps each check to {value, tol, pass}; `arcs` maps each bounded
     control to {chattering, arcs: [{kind, start, end}]}; solution.npz has the costates."""
-    from ocp.report import save
+    from ocp.output.report import save
     save(solve_config("catalyst_mixing"), tmp_path)
     s = json.loads((tmp_path / "summary.json").read_text())
     for check in s["pmp"].values():

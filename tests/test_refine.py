@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import pytest
 
-from ocp.refine import RefinementNotApplicable, refine_structure
+from ocp.solver.refine import RefinementNotApplicable, refine_structure
 
 
 def _two_meshes(result, factor=2):

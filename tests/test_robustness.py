@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from ocp.errors import OcpError, Where
-from ocp.expr import Scope, compile_expr, compile_number
-from ocp.yamlio import load_text
+from ocp.frontend.expr import Scope, compile_expr, compile_number
+from ocp.frontend.yamlio import load_text
 
 from test_bad_input import GOOD
 

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 import ocp
-from ocp.assembly import nlp_functions
-from ocp.scaling import from_bounds, scale_problem
-from ocp.solve import compile_config
+from ocp.nlp.assembly import nlp_functions
+from ocp.nlp.scaling import from_bounds, scale_problem
+from ocp.nlp.build import compile_config
 
 
 def _nlp(name, overrides=()):

@@ -8,7 +8,7 @@ import sys
 import jsonschema
 import pytest
 
-from ocp.yamlio import load_file
+from ocp.frontend.yamlio import load_file
 
 from conftest import CONFIGS, ROOT
 

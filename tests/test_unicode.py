@@ -9,10 +9,10 @@ import sys
 
 import pytest
 
-from ocp.config import apply_overrides
+from ocp.frontend.config import apply_overrides
 from ocp.errors import OcpError
-from ocp.spec import problem_from_text
-from ocp.yamlio import load_text
+from ocp.frontend.spec import problem_from_text
+from ocp.frontend.yamlio import load_text
 
 from test_bad_input import GOOD
 

@@ -8,8 +8,8 @@ import pytest
 
 import ocp
 from ocp.errors import OcpError
-from ocp.report import save
-from ocp.solve import solve
+from ocp.output.report import save
+from ocp.solver.driver import solve
 
 
 @pytest.mark.parametrize("name", ["goddard", "golf_swing"])

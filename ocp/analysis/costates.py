@@ -1,0 +1,64 @@
+"""Costates lambda(t_k) at the mesh nodes from the NLP multipliers, through the index map.
+
+Let L_k = sense * Q_k + mu_k^T D_k + pi_k^T P_k + kappa_k^T I_k be interval k's part of the
+NLP Lagrangian (CasADi's convention J + lam_g^T g: Q_k its running-cost quadrature, D_k its
+collocation defects in integral form X_i - x_k - h sum_j a_ij F_j, P_k its path constraints,
+I_k the invariants at its end, with their multipliers). Stationarity of the NLP in the node
+state x_k reads dL_{k-1}/dx_k + dL_k/dx_k + (node terms) = 0, and the two halves are the
+discrete adjoint sweep of the scheme (Hager 2000, the transformed adjoint system):
+    lambda_k^+ = dL_k/dx_k  (from the interval that starts at t_k),
+    lambda_k^- = -dL_{k-1}/dx_k  (from the interval that ends at t_k).
+We report lambda_0 = lambda_0^+, lambda_N = lambda_N^- and at interior nodes their mean
+(on Hager's problem: order 4 for Hermite-Simpson, 2d - 1 for Radau of degree d, about 2 for
+trapezoidal). For a defect multiplier mu of x_{k+1} - x_k - h(...), lambda^+ = -sum_i mu_i
++ O(h). Where a state is on an active bound or at a junction, the two sides differ and the
+mean is the average of the one-sided limits. The costates belong to the minimised objective
+(for `sense: maximize`, to -J). For mechanics problems the invariant multipliers enter
+through kappa (the chapter's lambda_q_dot = -dH/dq + Jc^T mu).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from ..transcription.direct import NLP, interval_inputs
+
+
+@dataclass(frozen=True)
+class Costates:
+    """lambda at the nodes with its one-sided limits."""
+    t: np.ndarray          # (N + 1,)
+    lam: np.ndarray        # (nx, N + 1) the estimate (mean of the sides inside)
+    left: np.ndarray       # (nx, N) lambda^- at nodes 1..N
+    right: np.ndarray      # (nx, N) lambda^+ at nodes 0..N-1
+    left_smooth: np.ndarray  # (nx, N) lambda^- without the node invariants' impulse
+
+
+def _sides_function(nlp: NLP) -> ca.Function:
+    I = nlp.functions["interval"]
+    ins = I.mx_in()
+    D, P, Inv, Q = I.call(ins)
+    mu, pi, ka = (ca.MX.sym(n, e.shape[0]) for n, e in (("mu", D), ("pi", P), ("ka", Inv)))
+    Lk = nlp.dae.model.sense * Q + ca.dot(mu, D) + ca.dot(pi, P) + ca.dot(ka, Inv)
+    return ca.Function("sides", ins + [mu, pi, ka],
+                       [ca.gradient(Lk, ins[0]), ca.gradient(Lk, ins[4])])
+
+
+def estimate_costates(nlp: NLP, w: np.ndarray, lam_g: np.ndarray) -> Costates:
+    """Node costates from the solved NLP (decision vector w, constraint multipliers lam_g)."""
+    N, gi = nlp.N, nlp.g_index
+
+    def mult(key):
+        ix = gi[key]
+        return lam_g[ix].reshape(-1, N, order="F") if ix.size else np.zeros((0, N))
+
+    args = interval_inputs(nlp, w) + [mult("defect"), mult("path"), mult("inv")]
+    sides = _sides_function(nlp).map(N)
+    start, end = (np.array(a) for a in sides(*args))
+    right, left = start, -end
+    # the invariants enforced at x_{k+1} add an impulse Jc^T kappa to lambda^- there
+    smooth = -np.array(sides(*args[:-1], np.zeros_like(args[-1]))[1])
+    lam = np.hstack([right[:, :1], 0.5 * (right[:, 1:] + left[:, :-1]), left[:, -1:]])
+    return Costates(nlp.times(w)[0], lam, left, right, smooth)

@@ -1,0 +1,256 @@
+"""Pontryagin checks of a solved problem: Hamiltonian, stationarity, minimum condition, costate
+equation, transversality, free-final-time condition; and the symbolic switching functions.
+
+Notation: H(x, u, lam, t) = s L(x, u, t) + lam^T f(x, u, t) with s = +1 (minimize) or -1
+(maximize: the NLP minimises -J); sigma_i = dH/du_i the switching function of control i;
+along the canonical equations x' = f, lam' = -dH/dx a function g(x, lam, u, t) has
+g' = g_x f - g_lam H_x + g_t (controls held); the singular control u_s solves sigma'' = 0
+(affine in u_i on a singular arc of order 1) and the generalised Legendre-Clebsch (Kelley)
+condition for a minimum is -d(sigma'')/du_i >= 0.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from .costates import Costates
+from ..transcription.direct import NLP
+
+
+@dataclass(frozen=True)
+class Hamiltonian:
+    """SX Functions of (x, u, lam, t, tf) built once per model."""
+    H: ca.Function           # -> H, H_u (nu), H_x (nx), H_uu (nu x nu), size of H_u's terms
+    sigma_dots: ca.Function  # -> sigma', sigma'', d(sigma'')/du (each nu), per control
+    affine: tuple            # per control: H affine in u_i
+    autonomous: bool
+
+
+def _dt(g, x, lam, u, t, f, Hx):
+    """Total derivative along x' = f, lam' = -H_x with the controls held."""
+    return ca.jtimes(g, x, f) - ca.jtimes(g, lam, Hx) + ca.jacobian(g, t)
+
+
+def hamiltonian(nlp: NLP) -> Hamiltonian:
+    m, dae = nlp.dae.model, nlp.dae
+    x, u, t, tf = m.x, m.u, m.t, m.tf
+    lam = ca.SX.sym("lam", m.nx)
+    H = m.sense * m.running + ca.dot(lam, dae.f)
+    Hu = ca.gradient(H, u) if m.nu else ca.SX(0, 1)
+    # the size of the terms of H_u, to judge |H_u| ~ 0 against
+    Hu_size = (ca.fabs(ca.gradient(m.sense * m.running, u))
+               + ca.mtimes(ca.fabs(ca.jacobian(dae.f, u)).T, ca.fabs(lam))) if m.nu else Hu
+    Hx = ca.gradient(H, x)
+    Huu = ca.hessian(H, u)[0] if m.nu else ca.SX(0, 0)
+    affine = tuple(not ca.depends_on(Hu[i], u[i]) for i in range(m.nu))
+    sd, sdd, dsdd = [], [], []
+    for i in range(m.nu):
+        s1 = _dt(Hu[i], x, lam, u, t, dae.f, Hx)
+        s2 = _dt(s1, x, lam, u, t, dae.f, Hx)
+        sd.append(s1)
+        sdd.append(s2)
+        dsdd.append(ca.jacobian(s2, u[i]))
+    args = [x, u, lam, t, tf]
+    vec = lambda v: ca.vertcat(*v) if v else ca.SX(0, 1)  # noqa: E731
+    return Hamiltonian(
+        ca.Function("H", args, [H, Hu, Hx, Huu, Hu_size]),
+        ca.Function("sigma_dots", args, [vec(sd), vec(sdd), vec(dsdd)]),
+        affine, not (ca.depends_on(ca.vertcat(dae.f, m.running), t)))
+
+
+def _check(value, tol, ok=None) -> dict:
+    value = float(value)
+    return {"value": value, "tol": tol, "pass": bool(value <= tol if ok is None else ok)}
+
+
+def pmp_checks(nlp: NLP, ham: Hamiltonian, tr, cs: Costates, w, lam_g, lam_x) -> tuple:
+    """Each Pontryagin check as {value, tol, pass}; plus warnings and per-node arrays."""
+    m = nlp.dae.model
+    K = tr.x.shape[1]
+    cols = (tr.x, tr.u, cs.lam, tr.t.reshape(1, -1), tr.tf)
+    H, Hu, Hx, Huu, Hu_size = (np.array(a) for a in ham.H.map(K)(*cols))
+    first = 0 if nlp.scheme.starts_at_node or nlp.controls != "node" else 1  # Radau: no u(t0)
+    H = H.ravel()
+    # scale: the size of the terms that make up H
+    Lf = np.array(ca.Function("Lf", [m.x, m.u, m.t, m.tf], [m.sense * m.running, nlp.dae.f])
+                  .map(K)(tr.x, tr.u, tr.t.reshape(1, -1), tr.tf)[1])
+    scale = max(1e-12, float(np.max(np.abs(cs.lam * Lf).sum(axis=0))))
+    out, warnings = {}, []
+    # the control points: nodes, or intervals for piecewise-constant controls (where the
+    # conditions hold on average over the interval: H_u at both ends with the interval's u)
+    pc = nlp.controls == "piecewise-constant"
+    Huu3 = Huu.reshape(m.nu, m.nu, K, order="F")
+    if pc:
+        _, Hu1, _, Huu1, size1 = (np.array(a) for a in ham.H.map(K - 1)(
+            tr.x[:, 1:], tr.u[:, :-1], cs.lam[:, 1:], tr.t[1:].reshape(1, -1), tr.tf))
+        U = tr.u[:, :-1]
+        HuP = 0.5 * (Hu[:, :-1] + Hu1)
+        HuuP = 0.5 * (Huu3[:, :, :-1] + Huu1.reshape(m.nu, m.nu, K - 1, order="F"))
+        sizeP = np.maximum(Hu_size[:, :-1], size1)
+    else:
+        U, HuP, HuuP, sizeP = tr.u[:, first:], Hu[:, first:], Huu3[:, :, first:], \
+            Hu_size[:, first:]
+    # stationarity where a control is interior and H is not affine in it
+    lb, ub = m.u_lb[:, None], m.u_ub[:, None]
+    rng = np.where(np.isfinite(ub - lb), ub - lb, 1.0 + np.abs(U))
+    interior = (U - lb > 1e-4 * rng) & (ub - U > 1e-4 * rng)
+    conv = np.array([not a for a in ham.affine], dtype=bool).reshape(-1, 1) & interior
+    if conv.any():   # |H_u| against the largest size of its terms, per control
+        size = np.maximum(sizeP.max(axis=1, keepdims=True), 1e-300)
+        out["stationarity"] = _check((np.abs(HuP) / size)[conv].max(), 1e-2)
+    # minimum condition, coordinate-wise over the box
+    ustar = U.copy()
+    eps = 1e-3 * np.abs(HuP).max() if m.nu else 0.0
+    for i in range(m.nu):
+        if ham.affine[i]:   # bang where sigma is clearly signed, free where sigma ~ 0
+            s = HuP[i]
+            ustar[i] = np.where(s > eps, lb[i], np.where(s < -eps, ub[i], U[i]))
+        else:               # a Newton step is exact where H is quadratic in u_i
+            h = HuuP[i, i]
+            step = np.where(h > 0, HuP[i] / np.where(h > 0, h, 1.0), 0.0)
+            ustar[i] = np.clip(U[i] - step, lb[i], ub[i])
+    ok = np.abs(ustar - U) <= 1e-2 * rng
+    if m.nu:
+        out["minimum_condition"] = _check(1 - ok.mean(), 0.05, ok.mean() >= 0.95)
+        out["minimum_condition"]["fraction_of_points"] = float(ok.mean())
+    if pc:   # back to the nodes: node k carries interval k's control
+        ok, U_nodes = np.hstack([ok, ok[:, -1:]]), tr.u
+    else:
+        U_nodes = tr.u
+    # H along the solution, without the nodes where a control is in transition (junctions)
+    keep = np.concatenate([np.ones(K - ok.shape[1], bool), ok.all(axis=0)])
+    # junction nodes: an affine control strictly inside its bounds next to a node on a bound
+    rng_n = np.where(np.isfinite(ub - lb), ub - lb, 1.0 + np.abs(U_nodes))
+    near = (U_nodes - lb <= 1e-2 * rng_n) | (ub - U_nodes <= 1e-2 * rng_n)
+    for i in range(m.nu):
+        if ham.affine[i] and np.isfinite(ub[i] - lb[i]).all():
+            nb = np.zeros(K, bool)
+            nb[1:] |= near[i, :-1]
+            nb[:-1] |= near[i, 1:]
+            keep &= ~(~near[i] & nb)
+    if ham.autonomous:
+        out["hamiltonian_constant"] = _check(np.ptp(H[keep]) / scale, 1e-2)
+    if m.free_tf:
+        dphi = ca.Function("dphi", [m.xf, m.tf], [ca.jacobian(m.sense * m.terminal, m.tf)])
+        bc = nlp.functions["bc"]
+        dbc = ca.Function("dbc", [m.x0, m.xf, m.tf],
+                          [ca.jacobian(bc(m.x0, m.xf, m.tf), m.tf)])
+        nu_bc = lam_g[nlp.g_index["bc"]]
+        dPhi = float(dphi(tr.x[:, -1], tr.tf)) + float(
+            np.dot(np.array(dbc(tr.x[:, 0], tr.x[:, -1], tr.tf)).ravel(), nu_bc)) \
+            + float(lam_x[nlp.w_index["tf"][0]])
+        out["hamiltonian_free_final_time"] = _check(np.abs(H[keep] + dPhi).max() / scale, 1e-2)
+    for key in ("hamiltonian_constant", "hamiltonian_free_final_time"):
+        if key in out:
+            out[key]["nodes_excluded"] = int((~keep).sum())
+    # costate equation on each interval from the one-sided node costates
+    cols_r = (tr.x[:, :-1], tr.u[:, :-1], cs.right, tr.t[:-1].reshape(1, -1), tr.tf)
+    u_end = tr.u[:, :-1] if nlp.controls == "piecewise-constant" else tr.u[:, 1:]
+    cols_l = (tr.x[:, 1:], u_end, cs.left_smooth, tr.t[1:].reshape(1, -1), tr.tf)
+    Hx_r = np.array(ham.H.map(K - 1)(*cols_r)[2])
+    Hx_l = np.array(ham.H.map(K - 1)(*cols_l)[2])
+    res = (cs.left_smooth - cs.right) / tr.h + 0.5 * (Hx_r + Hx_l) \
+        + _path_impulses(nlp, tr, lam_g) / tr.h
+    lam_scale = max(1e-12, float(np.abs(Hx).max()))
+    per = np.abs(res).max(axis=0) / lam_scale
+    out["costate_equation"] = _check(np.quantile(per, 0.9), 1e-2)
+    out["costate_equation"]["max"] = float(per.max())
+    # transversality: lam(tf) = s dphi/dx + (bound and boundary-condition multipliers)
+    phix = ca.Function("phix", [m.xf, m.tf], [ca.gradient(m.sense * m.terminal, m.xf)])
+    bc = nlp.functions["bc"]
+    jbc = ca.Function("jbc", [m.x0, m.xf, m.tf], [ca.jacobian(bc(m.x0, m.xf, m.tf), m.xf)])
+    rhs = (np.array(phix(tr.x[:, -1], tr.tf)).ravel()
+           + np.array(jbc(tr.x[:, 0], tr.x[:, -1], tr.tf)).T @ lam_g[nlp.g_index["bc"]]
+           + lam_x[nlp.w_index["x"][:, -1]])
+    tv = np.abs(cs.lam[:, -1] - rhs).max() / max(1.0, np.abs(cs.lam).max())
+    out["transversality"] = _check(tv, 1e-6)
+    # state bounds that absorb multipliers
+    lx = lam_x[nlp.w_index["x"][:, 1:-1]]
+    xi = tr.x[:, 1:-1]
+    for i, name in enumerate(m.state_names):
+        gap = np.minimum(np.abs(xi[i] - m.x_lb[i]), np.abs(m.x_ub[i] - xi[i]))
+        on_bound = gap <= 1e-6 * (1.0 + np.abs(xi[i]))
+        active = on_bound & (np.abs(lx[i]) > 1e-4 * max(1e-12, np.abs(cs.lam[i]).max()))
+        if active.any():
+            warnings.append(f"the bound on state '{name}' is active at {int(active.sum())} "
+                            "interior nodes: its multipliers enter the costate there (jumps)")
+    return out, warnings, {"H": H, "Hu": Hu, "scale": scale}
+
+
+def _path_impulses(nlp: NLP, tr, lam_g) -> np.ndarray:
+    """Per interval, sum over its stages of pi_i^T dc/dx (X_i, U_i): the path constraints'
+    share of the costate change. With the constraints adjoined directly (H + nu^T c), the
+    costate equation is lam' = -H_x - nu^T c_x, and a stage multiplier pi_i of the NLP is the
+    integral of nu over the stage's share of the interval (Betts 2010, section 4.14), so an
+    active grip or state constraint contributes pi^T c_x / h to the residual of its interval."""
+    gi, m, sc = nlp.g_index, nlp.dae.model, nlp.scheme
+    N = nlp.N
+    out = np.zeros((m.nx, N))
+    if not gi["path"].size:
+        return out
+    path = nlp.functions["path"]
+    npth = path.size1_out(0)
+    x, u, t, tf = (ca.SX.sym(n, path.sparsity_in(i)) for i, n in
+                   enumerate(("x", "u", "t", "tf")))
+    jac = ca.Function("cx", [x, u, t, tf], [ca.jacobian(path(x, u, t, tf), x)]).map(N)
+    pi = lam_g[gi["path"]].reshape(len(sc.active) * npth, N, order="F")
+    for a, i in enumerate(sc.active):
+        J = np.array(jac(tr.X[:, i, :], tr.U[:, i, :], tr.t_stage[i].reshape(1, -1), tr.tf))
+        J = J.reshape(npth, m.nx, N, order="F")
+        out += np.einsum("pxk,pk->xk", J, pi[a * npth:(a + 1) * npth])
+    return out
+
+
+@dataclass(frozen=True)
+class PMPReport:
+    """The Pontryagin certificate of a solve."""
+    costates: Costates
+    hamiltonian: np.ndarray       # H at the nodes
+    sigma: np.ndarray             # dH/du at the nodes (nu, N + 1)
+    checks: dict                  # name -> {value, tol, pass, ...}
+    warnings: tuple
+    arcs: dict                    # bounded control -> {chattering, arcs, switching_times, ...}
+
+
+def pmp_report(nlp: NLP, tr, w, lam_g, lam_x) -> PMPReport:
+    """Costates, the checks, and the arcs of every bounded control."""
+    from .arcs import classify_control, singular_law_check
+    from .costates import estimate_costates
+
+    m = nlp.dae.model
+    cs = estimate_costates(nlp, w, lam_g)
+    ham = hamiltonian(nlp)
+    checks, warnings, arr = pmp_checks(nlp, ham, tr, cs, w, lam_g, lam_x)
+    K = tr.x.shape[1]
+    sd, sdd, dsdd = (np.array(a) for a in ham.sigma_dots.map(K)(
+        tr.x, tr.u, cs.lam, tr.t.reshape(1, -1), tr.tf))
+    arcs = {}
+    pc = nlp.controls == "piecewise-constant"
+    first = 0 if nlp.scheme.starts_at_node or pc else 1
+    with np.errstate(divide="ignore", invalid="ignore"):
+        us_nodes = tr.u - sdd / dsdd            # sigma'' is affine in u_i: u_s = u - s''/a
+    us_nodes[~np.isfinite(us_nodes)] = np.nan
+    for i, name in enumerate(m.control_names):
+        lb, ub = m.u_lb[i], m.u_ub[i]
+        if not (np.isfinite(lb) and np.isfinite(ub)):
+            continue
+        if pc:   # one control per interval: node quantities averaged over the interval
+            avg = lambda a: 0.5 * (a[:-1] + a[1:])  # noqa: E731
+            t, edges = avg(tr.t), tr.t
+            u, s, s1, us, glc = (tr.u[i, :-1], avg(arr["Hu"][i]), avg(sd[i]),
+                                 avg(us_nodes[i]), avg(-dsdd[i]))
+        else:
+            sl = slice(first, None)
+            t = tr.t[sl]
+            edges = None if not first else np.concatenate(   # Radau: no control at t0
+                [[tr.t[0]], 0.5 * (t[1:] + t[:-1]), [t[-1]]])
+            u, s, s1, us, glc = (tr.u[i, sl], arr["Hu"][i, sl], sd[i, sl], us_nodes[i, sl],
+                                 -dsdd[i, sl])
+        rep = classify_control(t, u, lb, ub, s, s1, ham.affine[i], tr.h, edges)
+        rep["singular_arcs"] = [dict(start=a_["start"], end=a_["end"],
+                                     **singular_law_check(a_["nodes"], u, us, glc, ub - lb))
+                                for a_ in rep["arcs"] if a_["kind"] == "singular"]
+        arcs[name] = rep
+    return PMPReport(cs, arr["H"], arr["Hu"], checks, tuple(warnings), arcs)

@@ -1,0 +1,1 @@
+"""DAE: the constrained Euler-Lagrange equations reduced to an explicit ODE with invariants."""

@@ -1,0 +1,311 @@
+"""ProblemSpec -> Model: every expression compiled to CasADi SX, bounds and guesses to numbers.
+
+Notation: x states (nx), u controls (nu), t time, tf final time, t0 initial time; for
+mechanics problems x = (q, qd, extra states) and ``mech`` holds the Lagrangian terms.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from functools import partial
+
+from ..errors import OcpError
+from ..frontend.expr import Relation, Scope, compile_expr, compile_number, compile_relation
+from .mechanics import Mechanics
+from .model_mechanics import depends_only_on, compile_mechanics, kinematic
+from ..frontend.spec import Boundary, Expr, ProblemSpec, Variable
+
+INF = math.inf
+
+
+@dataclass(frozen=True)
+class Constraint:
+    """A named group of scalar constraints lb <= g <= ub (g is SX)."""
+    name: str
+    g: ca.SX
+    lb: np.ndarray
+    ub: np.ndarray
+
+
+@dataclass(frozen=True)
+class GuessFn:
+    """A numeric initial guess for one variable as a function of time (vectorised)."""
+    kind: str                  # "constant" | "line" | "function"
+    a: float = 0.0
+    b: float = 0.0
+    fn: ca.Function | None = None
+
+    def __call__(self, t: np.ndarray, t0: float, tf: float) -> np.ndarray:
+        t = np.asarray(t, dtype=float)
+        if self.kind == "constant":
+            return np.full(t.shape, self.a)
+        if self.kind == "line":
+            s = (t - t0) / (tf - t0)
+            return self.a + (self.b - self.a) * s
+        return np.array(self.fn(t.reshape(1, -1), tf)).reshape(t.shape)
+
+
+@dataclass(frozen=True)
+class Model:
+    """A compiled optimal-control problem (symbols, equations, bounds, guesses)."""
+    name: str
+    file: str
+    source: str
+    state_names: tuple[str, ...]
+    control_names: tuple[str, ...]
+    units: dict
+    x: ca.SX
+    u: ca.SX
+    t: ca.SX
+    tf: ca.SX
+    xdot_extra: ca.SX          # dynamics of the non-mechanics states (explicit ODE part)
+    mech: Mechanics | None
+    running: ca.SX             # integrand L(x, u, t, tf)
+    terminal: ca.SX            # phi(xf, tf), already in terms of the final-value symbols xf
+    xf: ca.SX                  # final-value symbols used by terminal / final constraints
+    x0: ca.SX                  # initial-value symbols used by initial constraints
+    sense: float               # +1 minimize, -1 maximize
+    path: tuple[Constraint, ...]
+    boundary: tuple[Constraint, ...]   # functions of (x0, xf, tf)
+    x_lb: np.ndarray
+    x_ub: np.ndarray
+    u_lb: np.ndarray
+    u_ub: np.ndarray
+    x0_lb: np.ndarray
+    x0_ub: np.ndarray
+    xf_lb: np.ndarray
+    xf_ub: np.ndarray
+    t0: float
+    tf_value: float | None     # None when the final time is free
+    tf_lb: float
+    tf_ub: float
+    tf_guess: float
+    x_guess: tuple[GuessFn, ...]
+    u_guess: tuple[GuessFn, ...]
+    parameters: dict = field(default_factory=dict)
+    outputs: tuple = ()        # ((name, SX of x, u, t, tf), ...) reported along the solution
+    reference: tuple = ()      # ((kind, name, Function of (t, tf)), ...) analytic solution
+
+    @property
+    def nx(self) -> int:
+        return self.x.numel()
+
+    @property
+    def nu(self) -> int:
+        return self.u.numel()
+
+    @property
+    def free_tf(self) -> bool:
+        return self.tf_value is None
+
+
+def _numbers(params: dict) -> Scope:
+    return Scope(dict(params), None, "dot() needs coordinates and velocities (mechanics)")
+
+
+def _bound(e: Expr | None, params, default: float) -> float:
+    return default if e is None else compile_number(e.text, _numbers(params), e.where)
+
+
+def _boundary(b: Boundary, params) -> tuple[float, float]:
+    if b.kind == "free":
+        return -INF, INF
+    lo = _bound(b.lo, params, -INF)
+    hi = _bound(b.hi, params, INF)
+    if lo > hi:
+        raise b.lo.where.error(f"empty range [{lo}, {hi}]")
+    return lo, hi
+
+
+def _guess(var: Variable, lb, ub, i0, iF, params, t, tf) -> GuessFn:
+    g = var.guess
+    if g is not None:
+        if g.end is not None:
+            return GuessFn("line", _bound(g.start, params, 0.0), _bound(g.end, params, 0.0))
+        scope = Scope({**params, "t": t, "tf": tf})
+        e = compile_expr(g.start.text, scope, g.start.where)
+        if e.is_constant():
+            return GuessFn("constant", float(ca.evalf(e)))
+        extra = set(str(s) for s in ca.symvar(e)) - {"t", "tf"}
+        if extra:
+            raise g.start.where.error(f"a guess may use parameters, t and tf, not {sorted(extra)}")
+        return GuessFn("function", fn=ca.Function("guess", [t, tf], [e]))
+    fin = lambda v: math.isfinite(v)  # noqa: E731
+    a = i0[0] if i0[0] == i0[1] and fin(i0[0]) else None
+    b = iF[0] if iF[0] == iF[1] and fin(iF[0]) else None
+    if a is not None and b is not None:
+        return GuessFn("line", a, b)
+    if a is not None or b is not None:
+        return GuessFn("constant", a if a is not None else b)
+    if fin(lb) and fin(ub):
+        return GuessFn("constant", 0.5 * (lb + ub))
+    if fin(lb) or fin(ub):
+        v = lb if fin(lb) else ub
+        return GuessFn("constant", 0.0 if lb <= 0.0 <= ub else v)
+    return GuessFn("constant", 0.0)
+
+
+def _time_function(e: Expr, params, t, tf) -> ca.Function:
+    """An expression of t, tf and the parameters as a Function of (t, tf)."""
+    f = compile_expr(e.text, Scope({**params, "t": t, "tf": tf}), e.where)
+    return ca.Function("reference", [t, tf], [f])
+
+
+def _relations(name: str, e: Expr, scope: Scope) -> Constraint:
+    rels: list[Relation] = compile_relation(e.text, scope, e.where)
+    return Constraint(name, ca.vertcat(*[r.g for r in rels]),
+                      np.array([r.lb for r in rels]), np.array([r.ub for r in rels]))
+
+
+def compile_model(spec: ProblemSpec) -> Model:
+    """Compile every expression of ``spec`` into SX and every bound and guess into numbers."""
+    params: dict[str, float] = {}
+    for name, e in spec.parameters:
+        params[name] = compile_number(e.text, _numbers(params), e.where)
+
+    t, tf = ca.SX.sym("t"), ca.SX.sym("tf")
+    xs = {n: ca.SX.sym(n) for n in spec.state_names}
+    us = {n: ca.SX.sym(n) for n in spec.control_names}
+    x = ca.vertcat(*xs.values()) if xs else ca.SX(0, 1)
+    u = ca.vertcat(*us.values()) if us else ca.SX(0, 1)
+    mspec = spec.mechanics
+    dot = None
+    if mspec:
+        q = ca.vertcat(*[xs[c] for c in mspec.coordinates])
+        qd = ca.vertcat(*[xs[v] for v in mspec.velocities])
+        def dot(e):  # total time derivative of an expression of the coordinates
+            if not depends_only_on(e, q):
+                raise OcpError("dot() applies to expressions of the coordinates only "
+                               "(its argument depends on velocities, controls, other states or t)")
+            return ca.jtimes(e, q, qd)
+
+    kin = kinematic_fn = None
+    if mspec and mspec.multibody is not None:
+        from .multibody import build_kinematics
+        kin = build_kinematics(mspec.multibody, xs,
+                               lambda e: compile_number(e.text, _numbers(params), e.where))
+        kinematic_fn = partial(kinematic, kin)
+
+    names: dict = {**params, **xs, **us, "t": t, "tf": tf}
+    for name, e in spec.definitions:
+        names[name] = compile_expr(e.text, Scope(dict(names), dot, kinematics=kinematic_fn),
+                                   e.where)
+    scope = Scope(names, dot, kinematics=kinematic_fn)
+
+    def compile_in(e: Expr) -> ca.SX:
+        return compile_expr(e.text, scope, e.where)
+
+    # plant ------------------------------------------------------------------------------
+    dyn = {k: compile_in(e) for k, e in spec.dynamics}
+    for mu in (mspec.muscles if mspec else ()):   # first-order activation dynamics
+        if mu.excitation:
+            dyn[mu.activation] = (names[mu.excitation] - names[mu.activation]) / compile_in(
+                mu.time_constant)
+    extra = [n for n in spec.state_names if n in dyn]
+    xdot_extra = ca.vertcat(*[dyn[n] for n in extra]) if extra else ca.SX(0, 1)
+    mech = compile_mechanics(spec, xs, u, compile_in, kin) if mspec else None
+
+    # objective --------------------------------------------------------------------------
+    obj = spec.objective
+    x0 = ca.SX.sym("x0", x.numel())
+    xF = ca.SX.sym("xf", x.numel())
+    t0 = _bound(spec.time.initial, params, 0.0)
+    running = compile_in(obj.running) if obj.running is not None else ca.SX(0)
+    terminal = ca.SX(0)
+    if obj.terminal is not None:
+        term = compile_in(obj.terminal)
+        if ca.depends_on(term, u):
+            raise obj.terminal.where.error("the terminal cost may not depend on controls")
+        terminal = ca.substitute(ca.substitute(term, x, xF), t, tf)
+
+    # constraints ------------------------------------------------------------------------
+    path = tuple(_relations(n, e, scope) for n, e in spec.path_constraints)
+    boundary = []
+    for group, sym, tval in (("initial", x0, ca.SX(t0)), ("final", xF, tf)):
+        items = spec.initial_constraints if group == "initial" else spec.final_constraints
+        for n, e in items:
+            c = _relations(n, e, scope)
+            if ca.depends_on(c.g, u):
+                raise e.where.error(f"{group} constraints may not depend on controls")
+            g = ca.substitute(ca.substitute(c.g, x, sym), t, tval)
+            boundary.append(Constraint(f"{group}.{n}", g, c.lb, c.ub))
+
+    # bounds, boundary values, guesses ---------------------------------------------------
+    time = spec.time
+    if time.free:
+        tf_lb, tf_ub = _bound(time.lower, params, -INF), _bound(time.upper, params, INF)
+        if not (math.isfinite(tf_lb) and math.isfinite(tf_ub)) or tf_lb >= tf_ub:
+            raise time.where.error(f"a free final time needs finite bounds lower < upper, "
+                                   f"got [{tf_lb}, {tf_ub}]")
+        if tf_lb <= t0:
+            raise time.where.error(f"the lower bound of the final time ({tf_lb}) must exceed "
+                                   f"the initial time ({t0})")
+        tf_value = None
+        tf_guess = _bound(time.guess, params, 0.5 * (tf_lb + tf_ub))
+    else:
+        tf_value = _bound(time.final, params, 1.0)
+        tf_lb = tf_ub = tf_guess = tf_value
+    if tf_guess <= t0:
+        raise time.where.error(f"final time ({tf_guess}) must exceed the initial time ({t0})")
+
+    def var_bounds(vs):
+        lb = np.array([_bound(v.lower, params, -INF) for v in vs])
+        ub = np.array([_bound(v.upper, params, INF) for v in vs])
+        for v, a, b in zip(vs, lb, ub):
+            if a > b:
+                raise v.where.error(f"lower bound {a} exceeds upper bound {b}")
+        return lb, ub
+
+    x_lb, x_ub = var_bounds(spec.states)
+    u_lb, u_ub = var_bounds(spec.controls)
+    for mu in (mspec.muscles if mspec else ()):   # activations and excitations default to [0, 1]
+        for name, names_, lb, ub in ((mu.activation, spec.control_names, u_lb, u_ub),
+                                     (mu.activation, spec.state_names, x_lb, x_ub),
+                                     (mu.excitation, spec.control_names, u_lb, u_ub)):
+            if name in names_:
+                i = names_.index(name)
+                if not np.isfinite(lb[i]) and not np.isfinite(ub[i]):
+                    lb[i], ub[i] = 0.0, 1.0
+    b0 = np.array([_boundary(v.initial, params) for v in spec.states]).reshape(-1, 2)
+    bF = np.array([_boundary(v.final, params) for v in spec.states]).reshape(-1, 2)
+    for v, a, b in zip(spec.states, x_lb, x_ub):
+        for label, (lo, hi) in (("initial", b0[spec.states.index(v)]),
+                                ("final", bF[spec.states.index(v)])):
+            if lo > b or hi < a:
+                raise v.where.error(f"{label} value [{lo}, {hi}] lies outside the bounds "
+                                    f"[{a}, {b}] of '{v.name}'")
+    x0_lb, x0_ub = np.maximum(b0[:, 0], x_lb), np.minimum(b0[:, 1], x_ub)
+    xf_lb, xf_ub = np.maximum(bF[:, 0], x_lb), np.minimum(bF[:, 1], x_ub)
+
+    x_guess = tuple(_guess(v, x_lb[i], x_ub[i], b0[i], bF[i], params, t, tf)
+                    for i, v in enumerate(spec.states))
+    free = (-INF, INF)
+    u_guess = tuple(_guess(v, u_lb[i], u_ub[i], free, free, params, t, tf)
+                    for i, v in enumerate(spec.controls))
+
+    model = Model(
+        name=spec.name, file=spec.file, source=spec.source, state_names=spec.state_names,
+        control_names=spec.control_names,
+        units={v.name: v.unit for v in spec.states + spec.controls} | {"t": time.unit},
+        x=x, u=u, t=t, tf=tf, xdot_extra=xdot_extra, mech=mech, running=running,
+        terminal=terminal, xf=xF, x0=x0, sense=-1.0 if obj.sense == "maximize" else 1.0,
+        path=path, boundary=tuple(boundary), x_lb=x_lb, x_ub=x_ub, u_lb=u_lb, u_ub=u_ub,
+        x0_lb=x0_lb, x0_ub=x0_ub, xf_lb=xf_lb, xf_ub=xf_ub, t0=t0, tf_value=tf_value,
+        tf_lb=tf_lb, tf_ub=tf_ub, tf_guess=tf_guess, x_guess=x_guess, u_guess=u_guess,
+        parameters=params, outputs=tuple((n, compile_in(e)) for n, e in spec.outputs),
+        reference=tuple((k, n, _time_function(e, params, t, tf)) for k, n, e in spec.reference))
+    _check_free_symbols(model, spec)
+    return model
+
+
+def _check_free_symbols(model: Model, spec: ProblemSpec) -> None:
+    """No expression may contain symbols other than x, u, t, tf (and x0, xf at the boundary)."""
+    allowed = {str(s) for s in ca.symvar(ca.vertcat(model.x, model.u, model.t, model.tf))}
+    for name, e in [("running cost", model.running)] + [(c.name, c.g) for c in model.path]:
+        extra = {str(s) for s in ca.symvar(e)} - allowed
+        if extra:
+            raise OcpError(f"{name} depends on unknown symbols {sorted(extra)}", file=spec.file)

@@ -1,0 +1,147 @@
+"""The mechanics part of the model stage: energies, bodies and joints, muscles -> Mechanics.
+
+Notation as in :mod:`ocp.model.mechanics`; ``compile_in`` compiles an expression of the problem in
+the full scope (parameters, definitions, states, controls, kinematic functions).
+"""
+from __future__ import annotations
+
+import casadi as ca
+
+from ..errors import OcpError, did_you_mean
+from ..frontend.expr import smooth_norm
+from .mechanics import (Mechanics, build_mechanics, check_quadratic, check_symmetric,
+                        mass_matrix_from_energy)
+from ..frontend.spec import Expr, ProblemSpec
+
+
+def depends_only_on(e: ca.SX, allowed: ca.SX) -> bool:
+    """True when expression e has no symbols outside ``allowed`` (parameters are numbers)."""
+    names = {str(s) for s in ca.symvar(allowed)}
+    return all(str(s) in names for s in ca.symvar(e))
+
+
+def kinematic(kin, fname: str, body: str, marker: str | None) -> ca.SX:
+    """pos/vel/speed/angle/... of a body (its centre of mass) or of body.marker."""
+    bodies = {b.name for b in kin.spec.bodies} | {"ground"}
+    if body not in bodies:
+        raise OcpError(f"unknown body '{body}'", hint=did_you_mean(body, bodies))
+    if fname in ("angle", "angular_velocity"):
+        if marker is not None:
+            raise OcpError(f"{fname}() takes a body, not a marker")
+        th = kin.angle(body)
+        return th if fname == "angle" else kin.velocity(th)
+    marker = marker or ("origin" if body == "ground" else "com")
+    known = [m for (b, m) in kin.local if b == body]
+    if marker not in known:
+        raise OcpError(f"body '{body}' has no marker '{marker}'",
+                       hint=did_you_mean(marker, known) or "markers: " + ", ".join(known))
+    p = kin.marker(body, marker)
+    if fname.startswith("pos"):
+        return {"pos": p, "pos_x": p[0], "pos_y": p[1]}[fname]
+    v = kin.velocity(p)
+    return {"vel": v, "vel_x": v[0], "vel_y": v[1], "speed": smooth_norm(v)}[fname]
+
+
+def compile_mechanics(spec: ProblemSpec, xs: dict, u: ca.SX, compile_in, kin) -> Mechanics:
+    m = spec.mechanics
+    q = ca.vertcat(*[xs[c] for c in m.coordinates])
+    qd = ca.vertcat(*[xs[v] for v in m.velocities])
+    n = len(m.coordinates)
+    allowed = ca.vertcat(q, qd)
+    if kin is not None:
+        return _compile_bodies(m, q, qd, u, compile_in, kin)
+    if m.kinetic_energy is not None:
+        T = compile_in(m.kinetic_energy)
+        if not depends_only_on(T, allowed):
+            raise m.kinetic_energy.where.error(
+                "kinetic_energy may depend on the coordinates and velocities only")
+        M = mass_matrix_from_energy(T, qd)
+        if ca.depends_on(M, qd):
+            raise m.kinetic_energy.where.error("kinetic_energy must be quadratic in the velocities")
+        if check_quadratic(T, M, q, qd) > 1e-8:
+            raise m.kinetic_energy.where.error(
+                "kinetic_energy has terms that are not quadratic in the velocities")
+    else:
+        M = ca.SX(n, n)
+        for i, row in enumerate(m.mass_matrix):
+            for j, e in enumerate(row):
+                M[i, j] = compile_in(e)
+        if not depends_only_on(M, q):
+            raise m.where.error("mass_matrix may depend on the coordinates only")
+        if check_symmetric(M, q) > 1e-12:
+            raise m.where.error("mass_matrix must be symmetric")
+    V = compile_in(m.potential_energy) if m.potential_energy is not None else None
+    if V is not None and not depends_only_on(V, q):
+        raise m.potential_energy.where.error("potential_energy may depend on the coordinates only")
+    Phi = []
+    for name, e in m.constraints:
+        phi = compile_in(e)
+        if not depends_only_on(phi, q):
+            raise e.where.error(f"holonomic constraint '{name}' may depend on coordinates only")
+        Phi.append(phi)
+    forces = dict(m.generalized_forces)
+    Q = ca.vertcat(*[compile_in(forces[c]) if c in forces else ca.SX(0) for c in m.coordinates])
+    for c in m.coordinates:
+        if c in forces and u.numel() and ca.depends_on(ca.jacobian(compile_in(forces[c]), u), u):
+            raise forces[c].where.error("generalized forces must be linear in the controls")
+    Q = Q + _muscle_forces(m, q, qd, compile_in)
+    return build_mechanics(q, qd, u, M, V, Phi, Q, [n for n, _ in m.constraints])
+
+
+def _compile_bodies(m, q, qd, u, compile_in, kin) -> Mechanics:
+    """The bodies form compiled into the energy form: T and V from the bodies, Phi from the
+    joints off the tree (relative) or all joints (absolute), Q = sum tau_j d(joint_j)/dq."""
+    mb = m.multibody
+    T = kin.kinetic_energy()
+    M = mass_matrix_from_energy(T, qd)
+    V = kin.potential_energy()
+    if m.potential_energy is not None:
+        extra = compile_in(m.potential_energy)
+        if not depends_only_on(extra, q):
+            raise m.potential_energy.where.error("potential_energy may depend on the coordinates only")
+        V = V + extra
+    from ..frontend.multibody_spec import constraint_names
+    Phi, names = [], []
+    for j in mb.constraint_joints:
+        Phi += kin.joint_constraints(j)
+        names += constraint_names(j)
+    for name, e in m.constraints:
+        phi = compile_in(e)
+        if not depends_only_on(phi, q):
+            raise e.where.error(f"holonomic constraint '{name}' may depend on coordinates only")
+        Phi.append(phi)
+        names.append(name)
+    forces = dict(m.generalized_forces)
+    Q = ca.vertcat(*[compile_in(forces[c]) if c in forces else ca.SX(0) for c in m.coordinates])
+    for e in forces.values():
+        if u.numel() and ca.depends_on(ca.jacobian(compile_in(e), u), u):
+            raise e.where.error("generalized forces must be linear in the controls")
+    for jname, e in mb.actuators:
+        tau = compile_in(e)
+        if u.numel() and ca.depends_on(ca.jacobian(tau, u), u):
+            raise e.where.error("actuator torques and forces must be linear in the controls")
+        Q = Q + tau * ca.gradient(kin.joint_coordinate(mb.joint(jname)), q)
+    Q = Q + _muscle_forces(m, q, qd, compile_in)
+    return build_mechanics(q, qd, u, M, V, Phi, Q, names, kin)
+
+
+def _muscle_forces(m, q, qd, compile_in) -> ca.SX:
+    """Q_muscles = -sum_m F_m dl_m/dq with F = F_max a f_l f_v: f_l = exp(-((l/l_opt - 1)/0.45)^2)
+    when an optimal length is given (Thelen 2003's Gaussian width), f_v = 1 + l_dot/v_max when
+    a maximum shortening velocity is given (linear, for |l_dot| < v_max); 1 otherwise. The
+    moment arms are -dl/dq, so a shortening muscle pulls its joints towards shorter paths."""
+    Q = ca.SX.zeros(q.numel())
+    for mu in m.muscles:
+        l = compile_in(mu.length)
+        if not depends_only_on(l, q):
+            raise mu.length.where.error(f"muscle '{mu.name}': the length may depend on the "
+                                        "coordinates only")
+        F = compile_in(mu.max_force) * compile_in(Expr(mu.activation, mu.where))
+        if mu.optimal_length is not None:
+            F = F * ca.exp(-((l / compile_in(mu.optimal_length) - 1) / 0.45) ** 2)
+        if mu.max_velocity is not None:
+            F = F * (1 + ca.jtimes(l, q, qd) / compile_in(mu.max_velocity))
+        Q = Q - F * ca.gradient(l, q)
+    return Q
+
+

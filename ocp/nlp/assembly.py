@@ -1,0 +1,148 @@
+"""NLP derivatives assembled from per-interval derivative Functions (no AD through the MX graph).
+
+Every input of interval k's Function is a linear function of the decision vector,
+z_k = A_k w + b_k (nodes, stages, controls and slacks are entries of w; node times and steps
+are linear in tf or the phase durations), so with G_k(z_k) the interval's constraints and
+q_k(z_k) its cost quadrature:
+    jac_g  = [d g_head/dw; blockdiag(dG_k/dz_k) A; d g_tail/dw]
+    grad_f = s grad phi + s A^T [dq_k/dz_k]_k
+    hess_L = A^T blockdiag(hess_z(s sigma q_k + mu_k . G_k)) A + hess_w(head, tail, phi terms)
+where s is the objective sense and mu_k interval k's constraint multipliers. The three small
+SX Functions of z_k (values, Jacobian, Lagrangian Hessian) are mapped over the mesh and can
+be compiled to C once per model (``ocp.nlp.codegen``); only the few boundary terms use CasADi's
+MX differentiation. The blockdiag nonzeros are exactly the mapped outputs' nonzeros in
+order, so each global matrix is one sparse product with the constant A.
+"""
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+
+@dataclass(frozen=True)
+class IntervalDerivatives:
+    """The interval's value, Jacobian and Lagrangian-Hessian Functions of the stacked z."""
+    value: ca.Function     # z -> (G (nG), q (1))
+    jacobian: ca.Function   # z -> dG/dz (nG x nz)
+    gradient: ca.Function   # z -> dq/dz (nz)
+    hessian: ca.Function    # (z, mu (nG), sigma) -> hess_z(sigma q + mu . G) (nz x nz)
+
+
+NAMES = ("interval_value", "interval_jacobian", "interval_gradient", "interval_hessian")
+
+
+def interval_derivatives(interval: ca.Function) -> IntervalDerivatives:
+    """Value, Jacobian and Hessian Functions of the transcription's interval Function
+    (outputs defect, path, inv, quad) as Functions of its stacked inputs."""
+    args = [ca.SX.sym(interval.name_in(i), interval.sparsity_in(i))
+            for i in range(interval.n_in())]
+    z = ca.vertcat(*[ca.vec(a) for a in args])
+    defect, path, inv, quad = interval.call(args)
+    G = ca.vertcat(defect, path, inv)
+    mu, sigma = ca.SX.sym("mu", G.numel()), ca.SX.sym("sigma")
+    Hl, _ = ca.hessian(sigma * quad + ca.dot(mu, G), z)
+    return IntervalDerivatives(
+        ca.Function("interval_value", [z], [G, quad], ["z"], ["G", "q"]),
+        ca.Function("interval_jacobian", [z], [ca.jacobian(G, z)], ["z"], ["dG"]),
+        ca.Function("interval_gradient", [z], [ca.gradient(quad, z)], ["z"], ["dq"]),
+        ca.Function("interval_hessian", [z, mu, sigma], [Hl], ["z", "mu", "sigma"], ["H"]))
+
+
+def _blockdiag(block_out: ca.MX, sp: ca.Sparsity, N: int) -> ca.MX:
+    """blockdiag of the N blocks a mapped call returned side by side (same nonzero order)."""
+    return ca.MX(ca.diagcat(*[sp] * N), ca.vec(block_out.nz[:]))
+
+
+def assemble(w: ca.MX, args: list, fns: IntervalDerivatives, head: ca.MX, tail: ca.MX,
+             terminal: ca.MX, sense: float) -> tuple[dict, dict]:
+    """The NLP dict {x, f, g} and nlpsol's grad_f / jac_g / hess_lag Functions.
+
+    ``args`` are the interval Function's inputs as MX of w, one column per interval (a
+    1 x 1 argument is shared by all intervals); ``head`` and ``tail`` the constraints before
+    and after the intervals' ones; ``terminal`` the Mayer term phi (unsigned)."""
+    N = max(int(a.shape[1]) for a in args)
+    Z = ca.vertcat(*[ca.repmat(a, 1, N) if a.shape[1] == 1 and N > 1 else a for a in args])
+    nz = Z.shape[0]
+    # z_k = A_k w + b_k: constant, since every input is linear in w
+    A = ca.Function("A", [w], [ca.jacobian(ca.vec(Z), w)])(np.zeros(w.shape[0]))
+    A = ca.DM(A)
+    Zw = ca.reshape(ca.mtimes(A, w) + ca.DM(ca.Function("b", [w], [ca.vec(Z)])(0)), nz, N)
+
+    G, q = fns.value.map(N)(Zw)
+    nG = G.shape[0]
+    f = sense * (terminal + ca.sum2(q))
+    g = ca.vertcat(head, ca.vec(G), tail)
+    nlp = {"x": w, "f": f, "g": g}
+
+    dG = fns.jacobian.map(N)(Zw)
+    dq = fns.gradient.map(N)(Zw)
+    J_int = ca.mtimes(_blockdiag(dG, fns.jacobian.sparsity_out(0), N), A)
+    jac = ca.vertcat(ca.jacobian(head, w), J_int, ca.jacobian(tail, w))
+    grad = sense * (ca.gradient(terminal, w) + ca.mtimes(A.T, ca.vec(dq)))
+
+    lam_f = ca.MX.sym("lam_f")
+    lam_g = ca.MX.sym("lam_g", g.shape[0])
+    nh, nt = head.shape[0], tail.shape[0]
+    mu = ca.reshape(lam_g[nh:nh + N * nG], nG, N)
+    Hb = fns.hessian.map(N)(Zw, mu, sense * lam_f)
+    H_int = ca.mtimes(A.T, ca.mtimes(_blockdiag(Hb, fns.hessian.sparsity_out(0), N), A))
+    boundary = sense * lam_f * terminal + ca.dot(lam_g[:nh], head) \
+        + ca.dot(lam_g[nh + N * nG:nh + N * nG + nt], tail)
+    H_bnd, _ = ca.hessian(boundary, w)
+    p = ca.MX.sym("p", 0, 1)
+    options = {
+        "calc_lam_p": False, "calc_lam_x": False, "calc_f": False, "calc_g": False,
+        "grad_f": ca.Function("nlp_grad_f", [w, p], [f, grad], ["x", "p"], ["f", "grad"]),
+        "jac_g": ca.Function("nlp_jac_g", [w, p], [g, jac], ["x", "p"], ["g", "jac"]),
+        "hess_lag": ca.Function("nlp_hess_l", [w, p, lam_f, lam_g],
+                                [ca.triu(H_int + H_bnd)],
+                                ["x", "p", "lam_f", "lam_g"], ["hess"]),
+    }
+    return nlp, options
+
+
+def nlp_functions(nlp, derivatives: str = "interval", codegen: str = "auto",
+                  log=None) -> tuple:
+    """The NLP dict, the nlpsol derivative options and a record of how they were made.
+
+    ``derivatives``: "interval" (assembled from per-interval Functions, above) or "graph"
+    (CasADi differentiates the whole MX graph). ``codegen``: "auto" (compile the interval
+    Functions to C when a compiler works, else evaluate them as SX), "on" (compiler
+    required), "off". ``log(message)`` hears of a compilation before it starts."""
+    import time
+
+    from .codegen import CodegenUnavailable, auto_reason, compile_functions, model_hash
+    if derivatives == "graph" or not nlp.parts:
+        return nlp.problem, {}, {"derivatives": "graph", "codegen": "off"}
+    start = time.perf_counter()
+    interval = nlp.functions["interval"]
+    fns, info = None, {"derivatives": "interval", "codegen": "off"}
+    if codegen != "off":
+        # keyed by the interval Function and the code that differentiates it (this file)
+        key = model_hash([interval], Path(__file__).read_text())
+        intervals = max(int(a.shape[1]) for a in nlp.parts["args"])
+        try:
+            compiled, how = compile_functions(
+                lambda: list(dataclasses.astuple(interval_derivatives(interval))),
+                list(NAMES), key,
+                None if log is None else lambda where: log(
+                    f"compiling the interval derivatives to C (once per model, {where})"),
+                None if codegen == "on" else lambda functions: auto_reason(functions,
+                                                                           intervals))
+            fns = IntervalDerivatives(*compiled)
+            info["codegen"] = how
+        except CodegenUnavailable as exc:
+            if codegen == "on":
+                raise
+            info["codegen"] = f"unavailable ({exc})"
+    if fns is None:
+        fns = interval_derivatives(interval)
+    info["codegen_time_s"] = time.perf_counter() - start
+    p = nlp.parts
+    problem, options = assemble(p["w"], p["args"], fns, p["head"], p["tail"], p["terminal"],
+                                p["sense"])
+    return problem, options, info

@@ -1,0 +1,1 @@
+"""Output: result bundles (summary.json, solution.npz), tables, figures, the HTML report."""

@@ -1,0 +1,157 @@
+"""Result -> files and text: summary.json and solution.npz (tagged with one run id, written into
+a bundle, :mod:`ocp.output.bundle`), the summary table."""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..solver.result import Result
+from .serialise import essential_arrays, solution_arrays, summary
+
+
+def _jsonable(v, path: str = "", non_finite: dict | None = None):
+    """v with numpy scalars as Python numbers and non-finite floats as null; the dotted path
+    of each of those goes into ``non_finite`` with its value ("nan", "inf", "-inf")."""
+    if isinstance(v, np.generic):
+        v = v.item()
+    if isinstance(v, float) and not math.isfinite(v):
+        if non_finite is not None:
+            non_finite[path] = str(v)
+        return None
+    if isinstance(v, dict):
+        return {k: _jsonable(x, f"{path}.{k}" if path else str(k), non_finite)
+                for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_jsonable(x, f"{path}[{i}]", non_finite) for i, x in enumerate(v)]
+    return v
+
+
+def summary_json(summary: dict) -> bytes:
+    """summary.json's text: standard JSON (non-finite numbers are null, listed with their
+    values under ``non_finite``)."""
+    non_finite: dict = {}
+    data = _jsonable(summary, "", non_finite)
+    data["non_finite"] = non_finite
+    return json.dumps(data, indent=2, allow_nan=False).encode()
+
+
+def write_result(result: Result, directory: Path, run_id: str, extra: dict | None = None,
+                 errors: list | None = None) -> None:
+    """Write summary.json (plus ``extra`` keys) and solution.npz, both tagged with ``run_id``,
+    into a fresh ``directory`` (a bundle's staging directory). An array that cannot be
+    produced is left out and its error added to the summary's ``analysis_errors``."""
+    directory.mkdir(parents=True, exist_ok=True)
+    errors = list(errors or [])
+    try:
+        arrays = solution_arrays(result)
+    except Exception as exc:   # noqa: BLE001 -- keep the iterate whatever failed
+        errors.append({"step": "solution arrays", "error": f"{type(exc).__name__}: {exc}"[:400]})
+        arrays = essential_arrays(result)
+    summary_ = {**summary(result), **(extra or {}), "run_id": run_id}
+    summary_["analysis_errors"] = summary_.get("analysis_errors", []) + errors
+    with open(directory / "solution.npz", "xb") as fh:
+        np.savez(fh, run_id=np.array(run_id), **arrays)
+    with open(directory / "summary.json", "xb") as fh:
+        fh.write(summary_json(summary_))
+
+
+def save(result: Result, out_dir: str | Path, extra: dict | None = None) -> Path:
+    """Write a results directory (summary.json plus ``extra`` keys, solution.npz) at
+    ``out_dir`` as one bundle: the files appear together or not at all."""
+    from .bundle import Bundle
+    with Bundle(out_dir) as bundle:
+        write_result(result, bundle.path, bundle.run_id, extra)
+        return bundle.commit()
+
+
+def _derivatives_line(t: dict) -> str:
+    if not t:
+        return "-"
+    how = str(t.get("codegen", "?"))
+    where = {"compiled": "compiled C (now)", "cached": "compiled C (cache)",
+             "off": "SX"}.get(how, f"SX; {how[5:-1]}" if how.startswith("off (") else how)
+    scaled = {"bounds": "; scaled from the bounds", "none": "; unscaled"}.get(
+        t.get("scaling"), "")
+    return (f"{t.get('derivatives')} ({where}){scaled}; evaluations "
+            f"{100 * t.get('evaluation_fraction', 0):.0f}% of the solve")
+
+
+def _mesh_line(mr: dict) -> str:
+    path = " -> ".join(f"{h['intervals']} ({h['max_error']:.1e})" for h in mr["history"])
+    return f"{'converged' if mr['converged'] else 'NOT converged'}: intervals (max error) {path}"
+
+
+def summary_table(result: Result) -> str:
+    """A short plain-text table of the solve."""
+    s = summary(result)
+    rows = [("problem", s["problem"]), ("status", s["status"]),
+            ("cost", f"{s['cost']:.10g}"), ("final time", f"{s['tf']:.6g}"),
+            ("iterations", str(s["iterations"])),
+            ("build / solve time", f"{s['build_time_s']:.2f} s / {s['solve_time_s']:.2f} s"),
+            ("derivatives", _derivatives_line(s.get("timing", {}))),
+            *([("mesh refinement", _mesh_line(s["mesh_refinement"]))]
+              if s.get("mesh_refinement") else []),
+            ("max defect", f"{s['max_defect']:.2e}"),
+            ("max constraint violation", f"{s['max_constraint_violation']:.2e}"),
+            ("max re-integration error", "failed" if s["max_reintegration_error"] is None
+             else f"{s['max_reintegration_error']:.2e}")]
+    if "holonomic" in s:
+        h = s["holonomic"]
+        rows.append(("max |Phi| nodes / resampled",
+                     f"{h['max_phi_nodes']:.2e} / {h['max_phi_resampled']:.2e}"))
+        rows.append(("max |Jc qd| nodes / resampled",
+                     f"{h['max_jc_qd_nodes']:.2e} / {h['max_jc_qd_resampled']:.2e}"))
+    if "expect" in s:
+        e = s["expect"]
+        ok = abs(s["cost"] - e["cost"]) <= e["atol"] + e["rtol"] * abs(e["cost"])
+        rows.append(("expected cost", f"{e['cost']:.10g} (rel. error {e['relative_error']:.1e}, "
+                     f"{'within' if ok else 'OUTSIDE'} tolerance)"))
+    for e in s.get("analysis_errors", []):
+        rows.append(("ANALYSIS FAILED", f"{e['step']}: {e['error']}"))
+    width = max(len(k) for k, _ in rows)
+    text = "\n".join(f"  {k:<{width}}  {v}" for k, v in rows)
+    return text + pmp_table(s)
+
+
+def refinement_table(r: dict) -> str:
+    """The structure refinement's outcome, as text."""
+    if r.get("status") in ("not applicable", "failed"):
+        return f"\n  structure refinement: {r['status']} ({r['reason']})"
+    sw = ", ".join(f"{t:.8g}" for t in r["switching_times"])
+    return (f"\n  structure refinement ({len(r['phases'])} phases, {r['intervals']} intervals): "
+            f"{r['status']}, cost {r['cost']:.10g}\n    switching times: {sw}")
+
+
+def _f(v, spec: str) -> str:
+    """A number formatted by ``spec``; None (non-finite in summary.json) as 'nan'."""
+    return "nan" if v is None else format(v, spec)
+
+
+def pmp_table(s: dict) -> str:
+    """The Pontryagin checks and the arcs of every bounded control, as text."""
+    if "pmp" not in s:
+        return ""
+    lines = ["", "  Pontryagin checks (value / tolerance):"]
+    for name, c in s["pmp"].items():
+        lines.append(f"    {name:<28} {_f(c['value'], '.2e')} / {_f(c['tol'], '.0e')}  "
+                     f"{'pass' if c['pass'] else 'FAIL'}")
+    for w in s.get("pmp_warnings", []):
+        lines.append(f"    warning: {w}")
+    for u, a in s.get("arcs", {}).items():
+        arcs = ", ".join(f"{x['kind']} [{_f(x['start'], '.5g')}, {_f(x['end'], '.5g')}]"
+                         for x in a["arcs"])
+        lines.append(f"  arcs of {u}{' (CHATTERING)' if a['chattering'] else ''}: {arcs}")
+        if a["switching_times"]:
+            sw = ", ".join(f"{_f(x['t'], '.5g')} +- {_f(x['uncertainty'], '.1g')}"
+                           for x in a["switching_times"])
+            lines.append(f"    switching times: {sw}")
+        for sa in a.get("singular_arcs", []):
+            if sa["max_law_error"] is not None:
+                lines.append(f"    singular [{_f(sa['start'], '.4g')}, {_f(sa['end'], '.4g')}]: "
+                             f"|u - u_s| <= {_f(sa['max_law_error'], '.1e')} of the range, "
+                             f"Legendre-Clebsch {_f(sa['glc_min'], '.3g')} "
+                             f"({'ok' if sa['glc_ok'] else 'VIOLATED'})")
+    return "\n".join(lines)

@@ -1,0 +1,156 @@
+"""A Result as records: the summary.json dict and the solution.npz arrays (keys documented in
+docs/language.md, section 5)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from ..solver.result import Result
+
+
+def summary(result: Result) -> dict:
+    """The record written to summary.json."""
+    cfg = result.compiled.config
+    c = result.checks
+    out = {
+        "problem": result.problem, "status": result.status, "ipopt_status": result.ipopt_status,
+        "success": result.success, "cost": result.cost, "tf": result.tf,
+        "iterations": result.iterations, "build_time_s": result.build_time_s,
+        "solve_time_s": result.solve_time_s,
+        "timing": {k: v for k, v in result.timing.items() if k != "ipopt_options"},
+        "ipopt_options": _ipopt_options(result),
+        "warm_start": result.warm_start, "mesh_refinement": result.mesh_refinement,
+        "max_defect": c.max_defect,
+        "max_constraint_violation": c.max_constraint_violation,
+        "max_bound_violation": c.max_bound_violation,
+        "max_reintegration_error": c.max_reintegration_error,
+        "transcription": {"method": cfg.transcription.method,
+                          "intervals": int(result.compiled.nlp.N),
+                          "controls": result.compiled.nlp.controls}
+        | ({"degree": cfg.transcription.degree}
+           if cfg.transcription.method == "radau" else {}),
+        "config": cfg.file, "problem_file": cfg.problem.file,
+        "overrides": list(cfg.overrides),
+        "variables": _variables(result),
+        "analysis_errors": list(result.analysis_errors),
+    }
+    if result.compiled.nlp.dae.nc:
+        out["holonomic"] = {
+            "constraints": list(result.compiled.model.mech.constraint_names),
+            "method": cfg.constraints.method,
+            "enforce": cfg.constraints.enforce, "alpha": cfg.constraints.alpha,
+            "beta": cfg.constraints.beta,
+            "max_phi_nodes": c.max_phi_nodes, "max_jc_qd_nodes": c.max_phid_nodes,
+            "max_phi_resampled": c.max_phi_resampled,
+            "max_jc_qd_resampled": c.max_phid_resampled,
+        }
+    if result.forces is not None:
+        f = result.forces
+        out["mechanics"] = {
+            "energy_balance": {"work_of_inputs": f.work, "delta_energy": f.delta_energy,
+                               "gross_work": f.gross_work},
+            "applied_force_split": {"max_tangent": float(f.applied_tangent.max()),
+                                    "max_normal": float(f.applied_normal.max())},
+            "joint_forces": {
+                name: {"max_magnitude": float(np.linalg.norm(F, axis=0).max()),
+                       "initial": F[:, 0].tolist(), "final": F[:, -1].tolist()}
+                for name, F in f.joints.items()}}
+    if result.pmp is not None:
+        out["pmp"] = result.pmp.checks
+        out["pmp_warnings"] = list(result.pmp.warnings)
+        out["arcs"] = {k: {kk: vv for kk, vv in v.items()} for k, v in result.pmp.arcs.items()}
+        for v in out["arcs"].values():
+            for a in v["arcs"]:
+                a.pop("nodes", None)
+    if result.outputs:
+        out["outputs"] = {k: {"initial": float(v[0]), "final": float(v[-1]),
+                              "min": float(v.min()), "max": float(v.max())}
+                          for k, v in result.outputs.items()}
+    if cfg.expect is not None:
+        e = cfg.expect
+        out["expect"] = {"cost": e.cost, "rtol": e.rtol, "atol": e.atol, "source": e.source,
+                         "relative_error": abs(result.cost - e.cost) / max(abs(e.cost), 1e-300)}
+    return out
+
+def _ipopt_options(result: Result) -> dict:
+    """The options Ipopt was given; the log file, which lives in the results directory,
+    by its name there (it was written into the bundle's staging directory)."""
+    opts = dict(result.timing.get("ipopt_options", {}))
+    if "output_file" in opts:
+        opts["output_file"] = Path(opts["output_file"]).name
+    return opts
+
+def _variables(result: Result) -> dict:
+    """Names, units and bounds of the states and controls (for plots and readers)."""
+    m = result.compiled.model
+    fin = lambda v: float(v) if np.isfinite(v) else None  # noqa: E731
+    return {"time_unit": m.units.get("t", "s"),
+            "states": [{"name": n, "unit": m.units.get(n, ""), "bounds": [fin(a), fin(b)]}
+                       for n, a, b in zip(m.state_names, m.x_lb, m.x_ub)],
+            "controls": [{"name": n, "unit": m.units.get(n, ""), "bounds": [fin(a), fin(b)]}
+                         for n, a, b in zip(m.control_names, m.u_lb, m.u_ub)]}
+
+def _body_points(result: Result) -> dict:
+    """Bodies form: world points of each body (origin, then its markers) at the nodes,
+    'body/<name>' of shape (2, points, N + 1), and the ground markers (for drawings)."""
+    mech = result.compiled.model.mech
+    kin = getattr(mech, "kinematics", None)
+    if kin is None:
+        return {}
+    out, x = {}, result.trajectory.x
+    for b in kin.spec.bodies:
+        names = ["origin"] + [mname for mname, _ in b.markers]
+        P = ca.vertcat(*[kin.marker(b.name, n) for n in names])
+        vals = np.array(ca.Function("pts", [kin.q], [P]).map(x.shape[1])(x[:mech.n]))
+        out[f"body/{b.name}"] = vals.reshape(len(names), 2, -1).transpose(1, 0, 2)
+    ground = [kin.local[("ground", n)] for n, _ in kin.spec.ground_markers]
+    out["ground/markers"] = np.array(ground).T if ground else np.zeros((2, 0))
+    return out
+
+def essential_arrays(result: Result) -> dict:
+    """The arrays no report can fail to give: t, the states and controls at the nodes and
+    stages, the raw NLP vectors (enough for plots of the variables and a warm start)."""
+    m, tr = result.compiled.model, result.trajectory
+    out = {"t": tr.t}
+    for i, n in enumerate(m.state_names):
+        out[n] = tr.x[i]
+    for i, n in enumerate(m.control_names):
+        out[n] = tr.u[i]
+    out["stage/t"], out["stage/x"], out["stage/u"] = tr.t_stage, tr.X, tr.U
+    out["nlp/w"], out["nlp/lam_g"], out["nlp/lam_x"] = result.w, result.lam_g, result.lam_x
+    return out
+
+def solution_arrays(result: Result) -> dict:
+    """Arrays written to solution.npz: the essential ones, the constraint multipliers,
+    forces, outputs, drawings, references, invariants, costates and Ipopt's history."""
+    m, tr = result.compiled.model, result.trajectory
+    out = essential_arrays(result)
+    if m.mech is not None:
+        for i, n in enumerate(m.mech.constraint_names):
+            out[f"lam_{n}"] = result.lam[i]
+    if result.forces is not None:
+        out["mechanics/generalized_constraint_force"] = result.forces.generalized
+        out["mechanics/applied_tangent"] = result.forces.F_t
+        out["mechanics/applied_normal"] = result.forces.F_n
+        for name, F in result.forces.joints.items():
+            out[f"force/{name}"] = F
+    for name, v in result.outputs.items():
+        out[f"output/{name}"] = v
+    out.update(_body_points(result))
+    for kind, name, fn in result.compiled.model.reference:   # analytic solution, nodes
+        out[f"reference/{kind}/{name}"] = np.array(
+            fn.map(tr.t.size)(tr.t.reshape(1, -1), tr.tf)).ravel()
+    for k, v in result.checks.drift.items():   # |Phi|, |Jc qd| at the nodes and fine grid
+        out[f"invariants/{k}"] = v
+    if result.pmp is not None:
+        for i, n in enumerate(m.state_names):
+            out[f"costate/{n}"] = result.pmp.costates.lam[i]
+        for i, n in enumerate(m.control_names):
+            out[f"switching/{n}"] = result.pmp.sigma[i]
+        out["pmp/hamiltonian"] = result.pmp.hamiltonian
+    for k in ("obj", "inf_pr", "inf_du", "mu"):
+        if k in result.history:
+            out[f"ipopt/{k}"] = result.history[k]
+    return out

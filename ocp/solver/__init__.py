@@ -1,0 +1,1 @@
+"""Solve: Ipopt with progress and signals, warm starts, mesh and structure refinement."""

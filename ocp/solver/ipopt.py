@@ -1,0 +1,161 @@
+"""A compiled NLP -> Ipopt (allow-listed options, scaling, progress, signals) -> Result, with
+every post-solve check guarded."""
+from __future__ import annotations
+
+import sys
+import time
+
+import casadi as ca
+import numpy as np
+
+from ..errors import OcpError
+from ..frontend.config import Config
+from ..frontend.options import effective, nlpsol_options, seal
+from ..nlp.assembly import nlp_functions
+from ..nlp.build import Compiled
+from ..nlp.codegen import CodegenUnavailable
+from ..nlp.scaling import Scaling, make_scaling, scale_problem
+from ..signals import stopping
+from ..transcription.direct import NLP
+from .result import Result
+
+STATUS_WORDS = {
+    "Solve_Succeeded": "optimal",
+    "Solved_To_Acceptable_Level": "acceptable",
+    "Infeasible_Problem_Detected": "infeasible",
+    "Maximum_Iterations_Exceeded": "iteration_limit",
+    "Maximum_WallTime_Exceeded": "wall_time_limit",
+    "Maximum_CpuTime_Exceeded": "cpu_time_limit",
+    "Restoration_Failed": "restoration_failed",
+    "Invalid_Number_Detected": "invalid_number",
+    "Search_Direction_Becomes_Too_Small": "search_direction_too_small",
+    "Diverging_Iterates": "diverging",
+    "User_Requested_Stop": "interrupted",
+    "Error_In_Step_Computation": "step_computation_error",
+    "Not_Enough_Degrees_Of_Freedom": "too_few_degrees_of_freedom",
+}
+
+
+def ipopt_options(config: Config, quiet: bool, log=None) -> dict:
+    """nlpsol options: the config's (allow-listed) Ipopt options over the project defaults,
+    never an options file; ``log``: a path for Ipopt's full log (ocp.frontend.options.nlpsol_options)."""
+    return nlpsol_options(config.ipopt, config.max_wall_time, quiet,
+                          config.ipopt_log if log is None else log)
+
+
+def make_solver(nlp: NLP, config: Config, opts: dict, scaling: Scaling,
+                log=None) -> tuple[ca.Function, dict]:
+    """Ipopt (nlpsol) over the NLP in the scaled variables (call it with
+    ``scaling.solver_inputs``), with the config's derivatives, and the record of how they were
+    made. ``opts`` are nlpsol options (:func:`ipopt_options`); ``log`` hears of a compilation.
+    The record's ``ipopt_options`` are the Ipopt options passed (:func:`ocp.frontend.options.effective`)."""
+    opts = {**opts, "ipopt": seal(opts.get("ipopt", {}))}   # never read ./ipopt.opt
+    try:
+        problem, derivative_opts, derivatives = nlp_functions(nlp, config.derivatives,
+                                                              config.codegen, log)
+    except CodegenUnavailable as exc:
+        raise OcpError(f"solver.codegen is on but {exc}", file=config.file,
+                       key="solver.codegen") from None
+    problem, derivative_opts = scale_problem(problem, derivative_opts, scaling)
+    try:
+        solver = ca.nlpsol("ocp", "ipopt", problem, {**opts, **derivative_opts})
+    except RuntimeError as exc:  # an unknown or mistyped Ipopt option
+        detail = str(exc).strip().splitlines()[-1][:200]
+        raise OcpError(f"Ipopt rejected the options {config.ipopt}: {detail}",
+                       file=config.file, key="solver.ipopt") from None
+    return solver, {**derivatives, "scaling": "none" if scaling.identity else "bounds",
+                    "ipopt_options": effective(opts)}
+
+
+def solve_nlp(comp: Compiled, w0, lbx, ubx, quiet: bool = False,
+              verbose: bool = False, warm=None) -> Result:
+    """Solve a compiled NLP from the guess w0 within the bounds [lbx, ubx]; check the answer.
+    ``warm`` (an ocp.solver.warmstart.WarmStart) adds its multipliers and Ipopt's warm-start options."""
+    nlp, config = comp.nlp, comp.config
+    start = time.perf_counter()
+    opts = ipopt_options(config, quiet or not verbose)
+    duals = {}
+    if warm is not None:   # the config's own Ipopt options still win
+        from .warmstart import IPOPT_PRIMAL_WARM, IPOPT_WARM
+        if warm.lam_g0 is not None:
+            opts["ipopt"] = {**IPOPT_WARM, **opts["ipopt"]}
+            duals = {"lam_g0": warm.lam_g0, "lam_x0": warm.lam_x0}
+        else:
+            opts["ipopt"] = {**IPOPT_PRIMAL_WARM, **opts["ipopt"]}
+    from .progress import Progress
+    scaling = make_scaling(nlp, config.scaling)
+    progress = Progress(nlp.w0.size, nlp.lbg.size, nlp.lbg, nlp.ubg, comp.model.sense,
+                        quiet=quiet or verbose, g_scale=scaling.S)
+    opts["iteration_callback"] = progress
+    solver, derivatives = make_solver(
+        nlp, config, opts, scaling,
+        None if quiet else lambda msg: print(f"ocp: {msg}", file=sys.stderr, flush=True))
+    comp = Compiled(comp.config, comp.model, nlp, comp.build_time_s + time.perf_counter() - start)
+    start = time.perf_counter()
+    with stopping(progress):   # a signal stops Ipopt at its next iteration, iterate kept
+        sol = scaling.solution(solver(**scaling.solver_inputs(w0, lbx, ubx, nlp.lbg, nlp.ubg,
+                                                              **duals)))
+    solve_time = time.perf_counter() - start
+    progress.close()
+    stats = solver.stats()
+    ipopt_status = str(stats.get("return_status", "unknown"))
+    if ipopt_status == "Invalid_Option":   # a value Ipopt refuses at solve time
+        raise OcpError(f"Ipopt refused an option value in {config.ipopt} (Invalid_Option), "
+                       "e.g. a linear_solver this Ipopt build lacks (the bundled one has "
+                       "mumps and spral)", file=config.file, key="solver.ipopt")
+    status = STATUS_WORDS.get(ipopt_status, ipopt_status.lower())
+    if progress.stop_requested is not None:
+        status = f"interrupted ({progress.stop_requested})"
+    w = np.array(sol["x"]).ravel()
+    lam_g, lam_x = np.array(sol["lam_g"]).ravel(), np.array(sol["lam_x"]).ravel()
+    return _result(comp, w, lam_g, lam_x, float(sol["f"]) * comp.model.sense, stats, status,
+                   ipopt_status, solve_time, derivatives, warm)
+
+
+def _result(comp: Compiled, w, lam_g, lam_x, cost, stats, status, ipopt_status, solve_time,
+            derivatives, warm) -> Result:
+    """The Result of a finished Ipopt run. Every post-solve step (checks, multipliers, forces,
+    outputs, the Pontryagin certificate) runs guarded: one that fails is recorded in
+    ``analysis_errors`` with its exception, and the iterate is never lost to it."""
+    from ..analysis.checks import Checks, checks, evaluate_outputs, extract, multipliers_at_nodes
+    from ..analysis.forces import force_report
+    from ..analysis.pmp import pmp_report
+    nlp, m = comp.nlp, comp.model
+    errors: list[dict] = []
+
+    def attempt(step: str, fn, fallback):
+        try:
+            with np.errstate(all="ignore"):
+                return fn()
+        except Exception as exc:   # noqa: BLE001 -- any failure of a report, recorded
+            errors.append({"step": step, "error": f"{type(exc).__name__}: {exc}"[:400]})
+            return fallback
+
+    tr = extract(nlp, w)
+    return Result(
+        problem=m.name, status=status, ipopt_status=ipopt_status,
+        success=bool(stats.get("success", False)) and status in ("optimal", "acceptable"),
+        cost=cost, tf=tr.tf, iterations=int(stats.get("iter_count", -1)),
+        build_time_s=comp.build_time_s, solve_time_s=solve_time, trajectory=tr,
+        checks=attempt("checks", lambda: checks(nlp, w, tr), Checks.unavailable()),
+        lam=attempt("multipliers", lambda: multipliers_at_nodes(nlp, tr),
+                    np.full((nlp.dae.nc, tr.t.size), np.nan)),
+        forces=attempt("forces", lambda: force_report(nlp.dae, tr, nlp.scheme.b), None)
+        if m.mech is not None else None,
+        outputs=attempt("outputs", lambda: evaluate_outputs(nlp, tr), {}),
+        pmp=attempt("pmp", lambda: pmp_report(nlp, tr, w, lam_g, lam_x), None),
+        w=w, lam_g=lam_g, lam_x=lam_x, compiled=comp,
+        history={k: np.asarray(v, dtype=float) for k, v in stats.get("iterations", {}).items()},
+        timing=_timing(stats, solve_time, derivatives),
+        warm_start=None if warm is None else warm.source, analysis_errors=tuple(errors))
+
+
+def _timing(stats: dict, solve_time: float, derivatives: dict) -> dict:
+    """How the derivatives were made, and the solve time split into CasADi function
+    evaluations (per function) and Ipopt itself."""
+    evals = {k[len("t_wall_"):]: float(v) for k, v in stats.items()
+             if k.startswith("t_wall_nlp_") and v}
+    total = sum(evals.values())
+    return {**derivatives, "evaluation_s": total, "ipopt_s": max(0.0, solve_time - total),
+            "evaluation_fraction": total / solve_time if solve_time > 0 else 0.0,
+            "evaluations": evals}

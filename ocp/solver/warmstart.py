@@ -1,0 +1,108 @@
+"""Initial guesses from a previous solution: the same NLP exactly, or interpolated onto a new mesh.
+
+A results directory's solution.npz keeps the raw NLP vectors (nlp/w, nlp/lam_g, nlp/lam_x)
+with the trajectories. When the new NLP has the same layout (same problem, scheme, mesh and
+control parametrisation) the primal-dual point is reused as is, and Ipopt is told to start
+from it (warm_start_init_point); otherwise states and controls are interpolated linearly in
+time onto the new nodes and stages (multipliers are not: their meaning depends on the mesh),
+and closed chains are projected back onto Phi = 0, Jc qd = 0.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..dae.index1 import project_onto_invariants
+from ..errors import OcpError
+
+
+@dataclass(frozen=True)
+class WarmStart:
+    """A starting point for Ipopt: primal w0 and, for the same NLP layout, multipliers."""
+    w0: np.ndarray
+    lam_g0: np.ndarray | None
+    lam_x0: np.ndarray | None
+    source: str          # "same mesh" | "interpolated"
+
+
+def interpolate_onto(nlp, w0: np.ndarray, t: np.ndarray, x: np.ndarray,
+                     u: np.ndarray) -> np.ndarray:
+    """``w0`` with its states and controls replaced by (t, x, u) interpolated in time onto
+    the nodes, stages and control points of ``nlp`` (node times taken at w0)."""
+    w0 = w0.copy()
+    m, idx = nlp.dae.model, nlp.w_index
+    t_new, _ = nlp.times(w0)
+    h = np.diff(t_new)
+    for i in range(m.nx):
+        w0[idx["x"][i]] = np.interp(t_new, t, x[i])
+        if idx["X_int"].size:
+            ts = t_new[:-1][None, :] + nlp.scheme.c[nlp.scheme.interior][:, None] * h[None, :]
+            w0[idx["X_int"][i]] = np.interp(ts, t, x[i])
+    lob = nlp.scheme.starts_at_node and nlp.controls == "node"
+    tu = t_new if lob else 0.5 * (t_new[:-1] + t_new[1:]) if nlp.controls == \
+        "piecewise-constant" else t_new[1:]
+    for i in range(m.nu):
+        w0[idx["u"][i]] = np.interp(tu, t, u[i])
+        if idx["U_int"].size:
+            ts = t_new[:-1][None, :] + nlp.scheme.c[nlp.scheme.interior][:, None] * h[None, :]
+            w0[idx["U_int"][i]] = np.interp(ts, t, u[i])
+    if nlp.dae.nc:
+        for key in ("x", "X_int"):
+            ix = idx[key].reshape(m.nx, -1)
+            if ix.size:
+                w0[ix] = project_onto_invariants(nlp.dae, w0[ix])
+    return np.clip(w0, nlp.lbx, nlp.ubx)
+
+
+def warm_start(nlp, results_dir: str | Path) -> WarmStart:
+    """The starting point that ``results_dir`` (an ``ocp solve`` output) gives ``nlp``.
+    Refused (input error): a directory that is not a whole results bundle of one run, a
+    solution of another problem (name, states or controls), arrays of the wrong shape, and
+    non-finite values (a start Ipopt would stop on at once)."""
+    from ..output.bundle import read_results
+    m = nlp.dae.model
+    summary, data = read_results(results_dir)
+    where = str(results_dir)
+    if summary["problem"] != m.name:
+        raise OcpError(f"--warm-start: a solution of '{summary['problem']}', not of "
+                       f"'{m.name}'", file=where)
+    missing = [n for n in (*m.state_names, *m.control_names) if n not in data]
+    if missing:
+        raise OcpError(f"--warm-start: no {', '.join(missing)} in solution.npz: "
+                       "is it a solution of this problem?", file=where)
+    t = data["t"]
+    K = t.size
+    if K < 2 or not np.all(np.diff(t) > 0):
+        raise OcpError("--warm-start: the node times are not increasing", file=where)
+    for n in (*m.state_names, *m.control_names):
+        if data[n].shape != (K,):
+            raise OcpError(f"--warm-start: '{n}' has shape {data[n].shape}, not ({K},)",
+                           file=where)
+    x = np.array([data[n] for n in m.state_names]).reshape(m.nx, K)
+    u = np.array([data[n] for n in m.control_names]).reshape(m.nu, K)
+    if not (np.isfinite(t).all() and np.isfinite(x).all() and np.isfinite(u).all()):
+        raise OcpError("--warm-start: the solution has non-finite values", file=where)
+    w_old, lam_g = data.get("nlp/w"), data.get("nlp/lam_g")
+    if w_old is not None and lam_g is not None and w_old.shape == nlp.w0.shape and \
+            lam_g.shape == nlp.lbg.shape and data.get("nlp/lam_x", w_old).shape == w_old.shape \
+            and all(np.isfinite(a).all() for a in (w_old, lam_g, data["nlp/lam_x"])):
+        return WarmStart(np.clip(w_old, nlp.lbx, nlp.ubx), lam_g, data["nlp/lam_x"],
+                         "same mesh")
+    w0 = nlp.w0.copy()
+    if nlp.w_index["tf"].size:   # a free final time starts from the previous one
+        w0[nlp.w_index["tf"]] = t[-1]
+    return WarmStart(interpolate_onto(nlp, w0, t, x, u), None, None, "interpolated")
+
+
+IPOPT_WARM = {"warm_start_init_point": "yes", "warm_start_bound_push": 1e-9,
+              "warm_start_mult_bound_push": 1e-9, "warm_start_slack_bound_push": 1e-9,
+              "mu_init": 1e-6}
+"""Ipopt options for a primal-dual warm start (small pushes and barrier: stay near the point)."""
+
+IPOPT_PRIMAL_WARM = {"mu_init": 1e-5, "bound_push": 1e-8, "bound_frac": 1e-8}
+"""Ipopt options for an interpolated (primal only) start: with the default mu_init = 0.1 the
+barrier pushes the point off its bounds and the golf swing at 240 intervals left the
+61.66 m/s branch of the 120-interval solution for a 59.92 m/s local optimum (320 iterations
+cold; 102 iterations and 61.659 m/s with these)."""

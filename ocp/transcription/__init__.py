@@ -1,0 +1,1 @@
+"""Transcription: collocation schemes as data, and the direct collocation NLP with its layout."""

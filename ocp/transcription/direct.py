@@ -1,0 +1,327 @@
+"""DAE + scheme -> NLP: direct collocation built from per-interval SX Functions mapped over the mesh.
+
+Notation: N intervals with node times t = t0 + E d, where d = (tf - t0,) and E = tau (a uniform
+grid on [0, 1]) for one phase, or d the phase durations (decision variables summing to
+tf - t0) and E their uniform split; h_k = t_{k+1} - t_k; x_k node states, X_{k,i} stage
+states, u at the stages. Decision vector w, ordered by time (banded KKT): for each interval k
+    z_k = [x_k; u_k (Lobatto only); X_int; U_int; u_{k+1} (Radau only); gamma_k; nu_k]
+followed by [x_N; u_N (Lobatto only)], tf when free, and the phase durations. With
+piecewise-constant controls the block is [x_k; X_int; u_k; gamma_k; nu_k], u_k held on
+[t_k, t_{k+1}). gamma, nu (c each) are the projection slacks that keep the end state of each
+interval on Phi = 0 and Jc qd = 0 when the invariants are enforced at every node (Posa,
+Kuindersma & Tedrake 2016). Constraints, also by time:
+    [node-0 path + invariants; for each k: defects_k, path at stages_k, invariants at x_{k+1};
+     boundary conditions; sum of the phase durations = tf - t0].
+``NLP.w_index`` / ``NLP.g_index`` map each named block to its integer positions.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from .collocation import Scheme
+from ..dae.index1 import DAE, project_onto_invariants
+
+
+@dataclass(frozen=True)
+class NLP:
+    """The transcribed problem: CasADi NLP dict, bounds, guess, and the explicit index map."""
+    problem: dict
+    lbx: np.ndarray
+    ubx: np.ndarray
+    lbg: np.ndarray
+    ubg: np.ndarray
+    w0: np.ndarray
+    w_index: dict
+    g_index: dict
+    E: np.ndarray            # node times t = t0 + E d: d = (tf - t0,) or the phase durations
+    scheme: Scheme
+    dae: DAE
+    functions: dict = field(repr=False)
+    controls: str = "node"   # "node" | "piecewise-constant"
+    parts: dict = field(default_factory=dict, repr=False)   # w, args, head, tail, terminal
+
+    @property
+    def N(self) -> int:
+        return self.E.shape[0] - 1
+
+    def times(self, w: np.ndarray) -> tuple[np.ndarray, float]:
+        """Node times and final time at a decision vector w."""
+        m = self.dae.model
+        tf = float(w[self.w_index["tf"][0]]) if m.free_tf else m.tf_value
+        d = w[self.w_index["durations"]] if self.w_index["durations"].size else [tf - m.t0]
+        return m.t0 + self.E @ np.asarray(d, dtype=float), tf
+
+
+def _functions(dae: DAE):
+    """Pointwise SX Functions of (x, u, t, tf): dynamics, running cost, path, invariants."""
+    m = dae.model
+    x, u, t, tf = m.x, m.u, m.t, m.tf
+    path = ca.vertcat(*[c.g for c in m.path]) if m.path else ca.SX(0, 1)
+    state_path = [c for c in m.path if not ca.depends_on(c.g, u)]
+    return {
+        "f": ca.Function("f", [x, u, t, tf], [dae.f], ["x", "u", "t", "tf"], ["xdot"]),
+        "L": ca.Function("L", [x, u, t, tf], [m.running], ["x", "u", "t", "tf"], ["L"]),
+        "path": ca.Function("path", [x, u, t, tf], [path], ["x", "u", "t", "tf"], ["g"]),
+        "state_path": ca.Function("state_path", [x, t, tf],
+                                  [ca.vertcat(*[c.g for c in state_path]) if state_path
+                                   else ca.SX(0, 1)], ["x", "t", "tf"], ["g"]),
+        "inv": ca.Function("inv", [x], [ca.vertcat(dae.phi, dae.phid)], ["x"], ["inv"]),
+        "lam": ca.Function("lam", [x, u, t, tf], [dae.lam], ["x", "u", "t", "tf"], ["lam"]),
+        "P": ca.Function("P", [x], [ca.horzcat(dae.Pq, dae.Pv)], ["x"], ["P"]),
+        "phi": ca.Function("phi", [m.xf, tf], [m.terminal], ["xf", "tf"], ["phi"]),
+        "bc": ca.Function("bc", [m.x0, m.xf, tf],
+                          [ca.vertcat(*[c.g for c in m.boundary]) if m.boundary else
+                           ca.SX(0, 1)], ["x0", "xf", "tf"], ["g"]),
+    }, state_path
+
+
+def _interval_function(dae: DAE, sc: Scheme, fns: dict, project: bool,
+                       pc: bool) -> ca.Function:
+    """One collocation interval: defects, path constraints at the stages, end invariants, cost.
+    With ``pc`` (piecewise-constant controls) every stage uses the one control ``uk1``."""
+    m = dae.model
+    nx, nu, nc = m.nx, m.nu, dae.nc
+    lob = sc.starts_at_node
+    n_int = len(sc.interior)
+    n_uint = 0 if pc else n_int
+    xk = ca.SX.sym("xk", nx)
+    uk = ca.SX.sym("uk", nu if lob and not pc else 0)
+    Xi_vec = ca.SX.sym("X_int", nx * n_int)
+    Ui_vec = ca.SX.sym("U_int", nu * n_uint)
+    Xi, Ui = ca.reshape(Xi_vec, nx, n_int), ca.reshape(Ui_vec, nu, n_uint)
+    xk1 = ca.SX.sym("xk1", nx)
+    uk1 = ca.SX.sym("uk1", nu)
+    slack = ca.SX.sym("slack", 2 * nc if project else 0)
+    tk, h, tf = ca.SX.sym("tk"), ca.SX.sym("h"), ca.SX.sym("tf")
+    X = ([xk] if lob else []) + [Xi[:, j] for j in range(n_int)] + [xk1]
+    U = [uk1] * sc.stages if pc else (
+        ([uk] if lob else []) + [Ui[:, j] for j in range(n_int)] + [uk1])
+    ts = [tk + cj * h for cj in sc.c]
+    F = [fns["f"](X[j], U[j], ts[j], tf) for j in range(sc.stages)]
+    defects, path = [], []
+    for i in sc.active:
+        d = X[i] - xk - h * sum(sc.A[i, j] * F[j] for j in range(sc.stages) if sc.A[i, j] != 0)
+        if project and i == sc.stages - 1:
+            d = d - ca.mtimes(fns["P"](xk1), slack)
+        defects.append(d)
+        path.append(fns["path"](X[i], U[i], ts[i], tf))
+    quad = h * sum(sc.b[j] * fns["L"](X[j], U[j], ts[j], tf) for j in range(sc.stages))
+    inv = fns["inv"](xk1) if project else ca.SX(0, 1)
+    return ca.Function(
+        "interval", [xk, uk, Xi_vec, Ui_vec, xk1, uk1, slack, tk, h, tf],
+        [ca.vertcat(*defects), ca.vertcat(*path), inv, quad],
+        ["xk", "uk", "X_int", "U_int", "xk1", "uk1", "slack", "tk", "h", "tf"],
+        ["defect", "path", "inv", "quad"])
+
+
+def resolve_controls(dae: DAE, requested: str) -> str:
+    """'auto' -> 'piecewise-constant' when some control has finite bounds and enters the
+    dynamics and the running cost affinely (bang and singular arcs are then expected, and free
+    node and midpoint controls ring on singular arcs), else 'node'."""
+    if requested != "auto":
+        return requested
+    m = dae.model
+    fL = ca.vertcat(dae.f, m.running)
+    for i in range(m.nu):
+        bounded = np.isfinite(m.u_lb[i]) and np.isfinite(m.u_ub[i])
+        if bounded and not ca.depends_on(ca.jacobian(fL, m.u[i]), m.u[i]):
+            return "piecewise-constant"
+    return "node"
+
+
+def phase_matrix(phases) -> np.ndarray:
+    """E with node times t = t0 + E d for phase durations d, each phase split uniformly."""
+    P = len(phases)
+    rows = [np.zeros(P)]
+    for p, n in enumerate(phases):
+        for i in range(1, n + 1):
+            r = np.zeros(P)
+            r[:p] = 1.0
+            r[p] = i / n
+            rows.append(r)
+    return np.array(rows)
+
+
+def transcribe(dae: DAE, sc: Scheme, N: int, controls: str = "node",
+               phases: tuple | None = None, mesh: np.ndarray | None = None) -> NLP:
+    """Build the collocation NLP on a uniform mesh of N intervals.
+
+    ``controls``: "node" (a control at every stage, shared at the nodes for Lobatto schemes)
+    or "piecewise-constant" (one control per interval, held at all its stages).
+    ``phases``: ((intervals, duration guess), ...) splits the horizon into phases whose
+    durations are decision variables (summing to tf - t0), each meshed uniformly.
+    ``mesh``: node fractions 0 = tau_0 < ... < tau_N = 1 of a non-uniform single-phase mesh
+    (t_k = t0 + tau_k (tf - t0)); N is then len(mesh) - 1."""
+    if phases is not None:
+        N = sum(n for n, _ in phases)
+    elif mesh is not None:
+        mesh = np.asarray(mesh, dtype=float)
+        if mesh.ndim != 1 or mesh.size < 2 or mesh[0] != 0.0 or mesh[-1] != 1.0 or \
+                (np.diff(mesh) <= 0).any():
+            raise ValueError("mesh: increasing node fractions from 0 to 1")
+        N = mesh.size - 1
+    m = dae.model
+    nx, nu, nc = m.nx, m.nu, dae.nc
+    pc = controls == "piecewise-constant"
+    lob = sc.starts_at_node and not pc     # controls live at the nodes (Lobatto node controls)
+    n_int = len(sc.interior)
+    n_uint = 0 if pc else n_int
+    project = nc > 0 and dae.options.enforce == "all"
+    fns, state_path = _functions(dae)
+    interval = _interval_function(dae, sc, fns, project, pc)
+
+    # layout of one block and of the tail, as (name, rows) in order --------------------------
+    block = [("x", nx), ("u", nu if lob else 0), ("X_int", nx * n_int), ("U_int", nu * n_uint),
+             ("u_end", 0 if lob else nu), ("slack", 2 * nc if project else 0)]
+    tail = [("x", nx), ("u", nu if lob else 0)]
+    nz = sum(r for _, r in block)
+    ntail = sum(r for _, r in tail)
+    P = len(phases) if phases else 0
+    nw = N * nz + ntail + (1 if m.free_tf else 0) + P
+
+    w = ca.MX.sym("w", nw)
+    Z = ca.reshape(w[: N * nz], nz, N)
+    last = w[N * nz: N * nz + ntail]
+    wi = np.arange(nw)
+    Zi = wi[: N * nz].reshape(nz, N, order="F")
+    lasti = wi[N * nz: N * nz + ntail]
+    rows, off = {}, 0
+    for name, r in block:
+        rows[name] = slice(off, off + r)
+        off += r
+    x_nodes = ca.horzcat(Z[rows["x"], :], last[:nx])
+    idx = {"x": np.hstack([Zi[rows["x"], :], lasti[:nx, None]])}
+    if lob:
+        u_nodes = ca.horzcat(Z[rows["u"], :], ca.reshape(last[nx:], nu, 1))
+        idx["u"] = np.hstack([Zi[rows["u"], :], lasti[nx:, None]])
+        uk, uk1 = u_nodes[:, :N], u_nodes[:, 1:]
+    else:
+        uk, uk1 = ca.MX(0, N), Z[rows["u_end"], :]
+        idx["u"] = Zi[rows["u_end"], :]  # Radau: controls at nodes 1..N; pc: one per interval
+    idx["X_int"] = Zi[rows["X_int"], :].reshape(nx, n_int, N, order="F")
+    idx["U_int"] = Zi[rows["U_int"], :].reshape(nu, n_uint, N, order="F")
+    idx["slack"] = Zi[rows["slack"], :]
+    itf = N * nz + ntail
+    idx["tf"] = np.array([itf]) if m.free_tf else np.array([], dtype=int)
+    idx["durations"] = np.arange(nw - P, nw)
+    tf = w[itf] if m.free_tf else ca.MX(m.tf_value)
+    E = phase_matrix([n for n, _ in phases]) if phases else (
+        mesh[:, None] if mesh is not None else np.linspace(0, 1, N + 1)[:, None])
+    d = w[nw - P:] if phases else tf - m.t0
+    t_nodes_mx = (m.t0 + ca.mtimes(ca.DM(E), d)).T                 # 1 x (N + 1)
+    Xint = Z[rows["X_int"], :]
+    Uint = Z[rows["U_int"], :]
+    args = [x_nodes[:, :N], uk, Xint, Uint, x_nodes[:, 1:], uk1, Z[rows["slack"], :],
+            t_nodes_mx[:, :N], t_nodes_mx[:, 1:] - t_nodes_mx[:, :N], tf]
+    out = interval.map(N)(*args)
+    defect, path, inv, quad = out
+
+    # node 0: path constraints (state-only ones for Radau) and invariants -------------------
+    x0 = x_nodes[:, 0]
+    if lob or pc:
+        g0 = [fns["path"](x0, u_nodes[:, 0] if lob else uk1[:, 0], m.t0, tf)]
+        n_path0 = fns["path"].size1_out(0)
+    else:
+        g0 = [fns["state_path"](x0, m.t0, tf)]
+        n_path0 = fns["state_path"].size1_out(0)
+    if nc:
+        g0.append(fns["inv"](x0))
+    bc = fns["bc"](x0, x_nodes[:, N], tf)
+    G = ca.vertcat(defect, path, inv)
+    span = ca.sum1(d) - (tf - m.t0) if phases else ca.MX(0, 1)   # durations fill [t0, tf]
+    g = ca.vertcat(*g0, ca.vec(G), bc, span)
+    J = m.sense * (fns["phi"](x_nodes[:, N], tf) + ca.sum2(quad))
+    # the same NLP in pieces, for derivatives assembled per interval (ocp.nlp.assembly)
+    parts = {"w": w, "args": args, "head": ca.vertcat(*g0), "tail": ca.vertcat(bc, span),
+             "terminal": fns["phi"](x_nodes[:, N], tf), "sense": m.sense}
+
+    # constraint index map -------------------------------------------------------------------
+    n0 = n_path0 + (2 * nc if nc else 0)
+    nd, npath, ninv = interval.size1_out(0), interval.size1_out(1), interval.size1_out(2)
+    nG = nd + npath + ninv
+    Gi = (n0 + np.arange(N * nG)).reshape(nG, N, order="F")
+    gidx = {
+        "path0": np.arange(n_path0), "inv0": np.arange(n_path0, n0),
+        "defect": Gi[:nd].reshape(nx, len(sc.active), N, order="F"),
+        "path": Gi[nd:nd + npath],
+        "inv": Gi[nd + npath:],
+        "bc": n0 + N * nG + np.arange(fns["bc"].size1_out(0)),
+    }
+    ng = n0 + N * nG + fns["bc"].size1_out(0) + (1 if phases else 0)
+    gidx["span"] = np.arange(ng - (1 if phases else 0), ng)
+
+    # bounds -----------------------------------------------------------------------------------
+    inf = np.inf
+    lbx, ubx = np.full(nw, -inf), np.full(nw, inf)
+    for key, lb, ub in (("x", m.x_lb, m.x_ub), ("X_int", m.x_lb, m.x_ub),
+                        ("u", m.u_lb, m.u_ub), ("U_int", m.u_lb, m.u_ub)):
+        ix = idx[key]
+        if ix.size:
+            lbx[ix] = lb.reshape((-1,) + (1,) * (ix.ndim - 1))
+            ubx[ix] = ub.reshape((-1,) + (1,) * (ix.ndim - 1))
+    lbx[idx["x"][:, 0]], ubx[idx["x"][:, 0]] = m.x0_lb, m.x0_ub
+    lbx[idx["x"][:, -1]], ubx[idx["x"][:, -1]] = m.xf_lb, m.xf_ub
+    if m.free_tf:
+        lbx[itf], ubx[itf] = m.tf_lb, m.tf_ub
+    lbx[idx["durations"]] = 0.0
+    lbg, ubg = np.zeros(ng), np.zeros(ng)
+    path_lb = np.concatenate([c.lb for c in m.path]) if m.path else np.zeros(0)
+    path_ub = np.concatenate([c.ub for c in m.path]) if m.path else np.zeros(0)
+    if gidx["path"].size:
+        lbg[gidx["path"]] = np.tile(path_lb, len(sc.active))[:, None]
+        ubg[gidx["path"]] = np.tile(path_ub, len(sc.active))[:, None]
+    if lob or pc:
+        lbg[gidx["path0"]], ubg[gidx["path0"]] = path_lb, path_ub
+    elif state_path:
+        lbg[gidx["path0"]] = np.concatenate([c.lb for c in state_path])
+        ubg[gidx["path0"]] = np.concatenate([c.ub for c in state_path])
+    if m.boundary:
+        lbg[gidx["bc"]] = np.concatenate([c.lb for c in m.boundary])
+        ubg[gidx["bc"]] = np.concatenate([c.ub for c in m.boundary])
+
+    # initial guess ----------------------------------------------------------------------------
+    w0 = np.zeros(nw)
+    tfg = m.tf_guess
+    dg = np.array([g for _, g in phases]) if phases else np.array([tfg - m.t0])
+    if phases:
+        tfg = m.t0 + dg.sum()
+    t_nodes = m.t0 + E @ dg
+    t_int = t_nodes[:-1][None, :] + sc.c[sc.interior][:, None] * np.diff(t_nodes)[None, :]
+    for i, gfn in enumerate(m.x_guess):
+        w0[idx["x"][i]] = gfn(t_nodes, m.t0, tfg)
+        w0[idx["X_int"][i]] = gfn(t_int, m.t0, tfg)
+    for i, gfn in enumerate(m.u_guess):
+        w0[idx["u"][i]] = gfn(t_nodes if lob else 0.5 * (t_nodes[1:] + t_nodes[:-1]) if pc
+                              else t_nodes[1:], m.t0, tfg)
+        if n_uint:
+            w0[idx["U_int"][i]] = gfn(t_int, m.t0, tfg)
+    if m.free_tf:
+        w0[itf] = tfg
+    w0[idx["durations"]] = dg if phases else []
+    if nc:  # put the guessed configurations on the constraint manifold
+        for key in ("x", "X_int"):
+            ix = idx[key].reshape(nx, -1)
+            if ix.size:
+                w0[ix] = project_onto_invariants(dae, w0[ix])
+    w0 = np.clip(w0, lbx, ubx)
+
+    return NLP({"x": w, "f": J, "g": g}, lbx, ubx, lbg, ubg, w0, idx, gidx, E, sc, dae,
+               {**fns, "interval": interval}, controls, parts)
+
+
+def interval_inputs(nlp: NLP, w: np.ndarray) -> list:
+    """Numeric inputs of the mapped interval Function at a decision vector w (index map)."""
+    idx, N = nlp.w_index, nlp.N
+
+    def block(key):
+        return w[idx[key]].reshape(-1, N, order="F") if idx[key].size else np.zeros((0, N))
+
+    x, u = w[idx["x"]], w[idx["u"]]
+    lob = nlp.scheme.starts_at_node and nlp.controls == "node"
+    t, tf = nlp.times(w)
+    return [x[:, :N], u[:, :N] if lob else np.zeros((0, N)), block("X_int"), block("U_int"),
+            x[:, 1:], u[:, 1:] if lob else u, block("slack"), t[:-1].reshape(1, -1),
+            np.diff(t).reshape(1, -1), tf]
