@@ -2,14 +2,14 @@
 from __future__ import annotations
 
 import copy
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import yaml
 
 from ..transcription.collocation import METHODS
 from ..dae.index1 import CONSTRAINT_METHODS, ConstraintOptions
-from ..errors import OcpError
+from ..errors import OcpError, did_you_mean
 from .options import read_ipopt
 from .spec import ProblemSpec, load_problem
 from .yamlio import Tree, View, load_file, load_scalar, nfkc
@@ -17,7 +17,8 @@ from .yamlio import Tree, View, load_file, load_scalar, nfkc
 CONFIG_KEYS = ("problem", "description", "transcription", "constraints", "solver", "output",
                "expect", "mesh_refinement")
 MESH_REFINEMENT_KEYS = ("tolerance", "max_iterations", "max_intervals")
-TRANSCRIPTION_KEYS = ("method", "intervals", "degree", "controls")
+TRANSCRIPTION_KEYS = ("method", "intervals", "degree", "controls", "phases")
+PHASE_TRANSCRIPTION_KEYS = ("method", "intervals", "degree", "controls")
 CONTROL_MODES = ("auto", "node", "piecewise-constant")
 CONSTRAINT_KEYS = ("method", "alpha", "beta", "enforce")
 SOLVER_KEYS = ("ipopt", "max_wall_time", "derivatives", "codegen", "scaling")
@@ -34,6 +35,13 @@ class Transcription:
     intervals: int = 50
     degree: int = 3
     controls: str = "auto"   # piecewise-constant when a bounded control enters affinely
+    # multi-phase problems: (phase name, its Transcription) for the phases given under
+    # transcription.phases, each defaulting to the keys above (its own ``phases`` is ())
+    phases: tuple[tuple[str, "Transcription"], ...] = ()
+
+    def for_phase(self, name: str) -> "Transcription":
+        """The transcription of phase ``name``: its override, else this one (without phases)."""
+        return dict(self.phases).get(name) or replace(self, phases=())
 
 
 @dataclass(frozen=True)
@@ -92,6 +100,38 @@ def apply_overrides(tree: Tree, overrides) -> Tree:
     return Tree(tree.file, data, marks, tree.renamed)
 
 
+def _transcription(v: View, default: Transcription, keys) -> Transcription:
+    v.mapping(keys)
+    tr = Transcription(
+        method=v["method"].text(METHODS) if v.has("method") else default.method,
+        intervals=v["intervals"].integer(1) if v.has("intervals") else default.intervals,
+        degree=v["degree"].integer(1) if v.has("degree") else default.degree,
+        controls=v["controls"].text(CONTROL_MODES) if v.has("controls") else default.controls)
+    if tr.degree > 8:
+        raise v["degree"].error(f"Radau degree {tr.degree} is not supported (use 1 to 8)")
+    return tr
+
+
+def parse_transcription(v: View, phase_names=()) -> Transcription:
+    """``transcription:``; its ``phases: {<phase>: {method, intervals, degree, controls}}``
+    overrides per phase of a multi-phase problem (``phase_names``, in order), the other keys
+    defaulting to the config's transcription."""
+    tr = _transcription(v, Transcription(), TRANSCRIPTION_KEYS)
+    if not v.has("phases") or v.get("phases") is None:
+        return tr
+    if not phase_names:
+        raise v["phases"].error("transcription.phases applies to a multi-phase problem; this "
+                                "problem has no phases")
+    phases = []
+    for name, pv in v["phases"].items():
+        if name not in phase_names:
+            raise pv.error(f"unknown phase '{name}'", did_you_mean(name, phase_names)
+                           or "phases: " + ", ".join(phase_names))
+        phases.append((name, _transcription(pv, tr, PHASE_TRANSCRIPTION_KEYS)))
+    order = list(phase_names)
+    return replace(tr, phases=tuple(sorted(phases, key=lambda p: order.index(p[0]))))
+
+
 def parse_config(root: View, overrides=()) -> Config:
     """Validate a config document and load the problem it names."""
     root.mapping(CONFIG_KEYS, required=("problem",))
@@ -107,14 +147,8 @@ def parse_config(root: View, overrides=()) -> Config:
 
     tr = Transcription()
     if root.has("transcription"):
-        v = root["transcription"].mapping(TRANSCRIPTION_KEYS)
-        tr = Transcription(
-            method=v["method"].text(METHODS) if v.has("method") else tr.method,
-            intervals=v["intervals"].integer(1) if v.has("intervals") else tr.intervals,
-            degree=v["degree"].integer(1) if v.has("degree") else tr.degree,
-            controls=v["controls"].text(CONTROL_MODES) if v.has("controls") else tr.controls)
-        if tr.degree > 8:
-            raise v["degree"].error(f"Radau degree {tr.degree} is not supported (use 1 to 8)")
+        tr = parse_transcription(root["transcription"],
+                                 tuple(p.name for p in getattr(problem, "phases", ())))
     co = ConstraintOptions()
     if root.has("constraints"):
         v = root["constraints"].mapping(CONSTRAINT_KEYS)

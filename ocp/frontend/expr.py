@@ -3,7 +3,9 @@
 Grammar (Python's ``ast`` restricted to a whitelist): numeric literals, names, ``+ - * / **``
 (``^`` is a synonym of ``**``), unary ``-``/``+``, comparisons (inside expressions they give
 0/1), and calls of the functions in :data:`FUNCTIONS` plus ``dot(expr)`` where the scope allows
-it. Everything else (attributes, subscripts, lambdas, comprehensions, keywords, strings,
+it. A dotted name ``a.b.c`` is the scope's name "a.b.c" when the scope has one (the boundary
+values of a multi-phase problem, ``ascent.final.m``). Everything else (other attributes,
+subscripts, lambdas, comprehensions, keywords, strings,
 dunder names) is refused with an :class:`OcpError`.
 """
 from __future__ import annotations
@@ -108,6 +110,10 @@ class _Compiler:
             return ca.SX(value)
         if isinstance(node, ast.Name):
             return self.name(node.id)
+        if isinstance(node, ast.Attribute):
+            chain = dotted_name(node)
+            if chain is not None and ".".join(chain) in self.scope.names:
+                return self.name(".".join(chain))
         if isinstance(node, ast.BinOp) and type(node.op) in _BINOPS:
             a, b = self.run(node.left, d), self.run(node.right, d)
             if isinstance(node.op, ast.Div) and _is_zero(b):
@@ -205,6 +211,18 @@ class _Compiler:
             return self.scope.kinematics(fname, body, marker)
         except OcpError as exc:
             raise self.fail(exc.message, exc.hint) from None
+
+
+def dotted_name(node) -> list[str] | None:
+    """``a.b.c`` (attributes over a name) -> ["a", "b", "c"]; None for anything else (a call's
+    attribute, a subscript's, a private part ``a._b``)."""
+    out = []
+    while isinstance(node, ast.Attribute):
+        out.append(node.attr)
+        node = node.value
+    if not isinstance(node, ast.Name) or any(p.startswith("_") for p in out + [node.id]):
+        return None
+    return [node.id] + out[::-1]
 
 
 def _is_zero(v) -> bool:

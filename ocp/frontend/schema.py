@@ -11,6 +11,7 @@ from __future__ import annotations
 from . import config as C
 from . import multibody_spec as MB
 from . import options as O
+from . import phases as P
 from . import spec as S
 
 DOCS = "docs/language.md"
@@ -39,6 +40,24 @@ def _variable(control: bool) -> dict:
                              "unit": {"type": "string"}, "description": {"type": "string"}})
 
 
+def _phase_props(props: dict) -> dict:
+    """``phases`` (a mapping or a list of phase blocks), ``linkages``, ``continuity``."""
+    own = {k: props[k] for k in P.PHASE_KEYS if k != "objective"}
+    own["time"] = {**props["time"], "required": ["final"]}
+    own["objective"] = _obj(P.PHASE_OBJECTIVE_KEYS, props={"terminal": EXPR, "running": EXPR})
+    block = _obj(P.PHASE_KEYS, props=own, doc="a phase: its keys merged over the top level's")
+    listed = _obj(P.PHASE_KEYS + ("name",), props={**own, "name": {"type": "string"}})
+    names = {"type": "array", "items": {"type": "string"}}
+    choice = {"anyOf": [{"enum": list(P.CONTINUITY_WORDS)}, names]}
+    return {"phases": {"anyOf": [{"type": "object", "additionalProperties": block,
+                                  "minProperties": 1},
+                                 {"type": "array", "items": listed, "minItems": 1}]},
+            "linkages": {"type": "array", "items": EXPR,
+                         "description": "relations between boundary values"},
+            "continuity": {"anyOf": [choice, {"type": "object",
+                                              "additionalProperties": choice}]}}
+
+
 def problem_schema() -> dict:
     """Schema of a problem file."""
     body = _obj(MB.BODY_KEYS, ("mass", "inertia"),
@@ -61,21 +80,28 @@ def problem_schema() -> dict:
         "joints": {"type": "object", "additionalProperties": joint},
         "muscles": {"type": "object", "additionalProperties": muscle}})
     constraints = {"anyOf": [{"type": "array", "items": {"type": "string"}}, EXPR_MAP]}
-    schema = _obj(S.PROBLEM_KEYS, ("name", "objective"), {
+    time = _obj(S.TIME_KEYS, props={"initial": EXPR, "final": EXPR, "bounds": PAIR,
+                                    "guess": EXPR, "unit": {"type": "string"}})
+    props = {
         "name": {"type": "string"}, "source": {"type": "string"},
         "description": {"type": "string"}, "parameters": EXPR_MAP, "definitions": EXPR_MAP,
         "states": {"type": "object", "additionalProperties": _variable(False)},
         "controls": {"type": "object", "additionalProperties": _variable(True)},
-        "dynamics": EXPR_MAP, "mechanics": mechanics,
-        "time": _obj(S.TIME_KEYS, ("final",), {"initial": EXPR, "final": EXPR,
-                                              "bounds": PAIR, "guess": EXPR}),
+        "dynamics": EXPR_MAP, "mechanics": mechanics, "time": time,
         "path_constraints": constraints, "initial_constraints": constraints,
         "final_constraints": constraints, "outputs": EXPR_MAP,
         "objective": _obj(S.OBJECTIVE_KEYS, props={
             "sense": {"enum": ["minimize", "maximize"]}, "terminal": EXPR, "running": EXPR}),
         "reference": _obj(S.REFERENCE_KEYS, props={"states": EXPR_MAP, "controls": EXPR_MAP,
-                                                   "costates": EXPR_MAP})},
-        doc=f"ocp problem file ({DOCS})")
+                                                   "costates": EXPR_MAP})}
+    schema = _obj(P.MULTI_KEYS, ("name", "objective"), {**props, **_phase_props(props)},
+                  doc=f"ocp problem file ({DOCS})")
+    # a single-phase file's time needs 'final'; a multi-phase one's may give only initial, unit
+    schema["if"] = {"required": ["phases"]}
+    schema["then"] = {"properties": {"time": {**_obj(P.TOP_TIME_KEYS, props={
+        "initial": EXPR, "unit": {"type": "string"}})}}}
+    schema["else"] = {"properties": {"time": {"required": ["final"]}},
+                      "not": {"anyOf": [{"required": ["linkages"]}, {"required": ["continuity"]}]}}
     return {"$schema": "https://json-schema.org/draft/2020-12/schema",
             "title": "ocp problem", **schema}
 
@@ -83,13 +109,15 @@ def problem_schema() -> dict:
 def config_schema() -> dict:
     """Schema of a solve config file."""
     num, nonneg = {"type": "number"}, {"type": "number", "minimum": 0}
+    transcription = {"method": {"enum": ["trapezoidal", "hermite-simpson", "radau"]},
+                     "intervals": {"type": "integer", "minimum": 1},
+                     "degree": {"type": "integer", "minimum": 1},
+                     "controls": {"enum": list(C.CONTROL_MODES)}}
     schema = _obj(C.CONFIG_KEYS, ("problem",), {
         "problem": {"type": "string"}, "output": {"type": "string"},
         "transcription": _obj(C.TRANSCRIPTION_KEYS, props={
-            "method": {"enum": ["trapezoidal", "hermite-simpson", "radau"]},
-            "intervals": {"type": "integer", "minimum": 1},
-            "degree": {"type": "integer", "minimum": 1},
-            "controls": {"enum": list(C.CONTROL_MODES)}}),
+            **transcription, "phases": {"type": "object", "additionalProperties": _obj(
+                C.PHASE_TRANSCRIPTION_KEYS, props=transcription)}}),
         "constraints": _obj(C.CONSTRAINT_KEYS, props={
             "method": {"enum": ["baumgarte", "projection"]}, "alpha": num, "beta": num,
             "enforce": {"enum": ["all", "first"]}}),

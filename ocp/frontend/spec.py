@@ -20,9 +20,14 @@ from .spec_values import (_expr, _named_exprs, _objective, _time, _time_missing,
 from .yamlio import View, load_file, load_text, same_name
 
 
-def parse_problem(root: View) -> ProblemSpec:
-    """Validate the structure of a problem document."""
-    root.mapping(PROBLEM_KEYS, required=("name", "objective"))
+def parse_problem(root: View, phase: bool = False) -> ProblemSpec:
+    """Validate the structure of a problem document. ``phase``: the merged tree of one phase of
+    a multi-phase problem (:mod:`ocp.frontend.phases`), whose objective may be absent or empty
+    (the phase then contributes 0)."""
+    if not phase and root.has("phases"):
+        raise root["phases"].error("this is a multi-phase problem",
+                                   "load it with ocp.frontend.phases.load_problem_any")
+    root.mapping(PROBLEM_KEYS, required=("name",) if phase else ("name", "objective"))
     name = root["name"].text()
     source = root["source"].text() if root.get("source") is not None else ""
     if root.get("description") is not None:
@@ -97,7 +102,8 @@ def parse_problem(root: View) -> ProblemSpec:
             "initial_constraints") else (),
         final_constraints=_named_exprs(root["final_constraints"], "constraint") if root.has(
             "final_constraints") else (),
-        objective=_objective(root["objective"]),
+        objective=_objective(root["objective"], phase) if root.has("objective") or not phase
+        else ObjectiveSpec(root.where(), "minimize", None, None),
         outputs=_named_exprs(root["outputs"], "output") if root.has("outputs") else (),
         reference=_reference(root, states, controls))
 

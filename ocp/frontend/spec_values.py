@@ -125,11 +125,12 @@ def _time_missing(root: View):
                      "time: {final: free, bounds: [0.1, 10], guess: 1}")
 
 
-def _objective(v: View) -> ObjectiveSpec:
+def _objective(v: View, optional: bool = False) -> ObjectiveSpec:
+    """``objective:``; with ``optional`` (a phase of a multi-phase problem) it may be empty."""
     v.mapping(OBJECTIVE_KEYS)
     sense = v["sense"].text(("minimize", "maximize")) if v.has("sense") else "minimize"
     term = _opt_expr(v["terminal"]) if v.has("terminal") else None
     run = _opt_expr(v["running"]) if v.has("running") else None
-    if term is None and run is None:
+    if term is None and run is None and not optional:
         raise v.error("objective needs 'terminal', 'running' or both")
     return ObjectiveSpec(v.where(), sense, term, run)

@@ -54,11 +54,16 @@ def load_scalar(text: str):
 
 @dataclass(frozen=True)
 class Tree:
-    """Parsed YAML data plus a map from key path (tuple) to 1-based (line, column)."""
+    """Parsed YAML data plus a map from key path (tuple) to 1-based (line, column).
+
+    ``origin`` is empty for a file as read; a tree assembled from parts of one (a phase merged
+    over the top-level defaults, :mod:`ocp.frontend.merge`) maps its paths to (the path in the
+    file, a note such as " (in phase stance)"), so messages name where a value was written."""
     file: str
     data: Any
     marks: dict = field(repr=False)
     renamed: dict = field(default_factory=dict, repr=False)  # dotted key -> key as written
+    origin: dict = field(default_factory=dict, repr=False)   # path -> (source path, note)
 
 
 def _build(node, file: str, path: tuple, marks: dict, budget: list, depth: int,
@@ -190,6 +195,16 @@ class View:
 
     @property
     def key(self) -> str:
+        """The dotted key path as written in the file (``phases.stance.dynamics.x``), with the
+        note of an assembled tree (``dynamics.x (in phase stance)`` for an inherited value)."""
+        origin = self.tree.origin
+        if origin:
+            p = self.path
+            while p not in origin and p:
+                p = p[:-1]
+            if p in origin:
+                source, note = origin[p]
+                return _dotted(source + self.path[len(p):]) + note
         return _dotted(self.path)
 
     def where(self) -> Where:
