@@ -243,13 +243,116 @@ def test_signal_during_a_compile_kills_the_compiler_and_cleans_up(root, tmp_path
 @pytest.mark.skipif(os.geteuid() != 0, reason="chown to another user needs root")
 def test_library_owned_by_another_user_is_not_loaded(root, tmp_path):
     """A planted library (valid manifest) in our cache but owned by another uid is never
-    loaded: its constructor's marker never appears, it is replaced, the cost is right."""
+    loaded (its constructor's marker never appears) and never deleted: one warning line, the
+    library is built in a private temporary directory, the cost is right."""
     cache, marker = tmp_path / "cache", tmp_path / "marker"
     _plant(_entry(cache), marker, tmp_path)
     os.chmod(cache, 0o700)
-    os.chown(_entry(cache) / "lib.so", 65534, 65534)
+    so = _entry(cache) / "lib.so"
+    os.chown(so, 65534, 65534)
     p, s = _cli(root, tmp_path / "out", cache)
-    assert p.returncode == 0, p.stderr
+    assert p.returncode == 0 and "Traceback" not in p.stderr, p.stderr
     assert not marker.exists()
     assert s["timing"]["codegen"] == "compiled" and abs(s["cost"] - HAGER_8) < 1e-10
-    assert (_entry(cache) / "lib.so").stat().st_uid == os.getuid()
+    assert so.stat().st_uid == 65534   # left alone
+    warnings = [line for line in p.stderr.splitlines() if "codegen cache" in line]
+    assert len(warnings) == 1 and "owned by uid 65534" in warnings[0], p.stderr
+    assert sorted(os.listdir(cache)) == [_entry(cache).name]   # nothing built in there
+
+
+def _solve_hager(*extra):
+    return ocp.load_config(ROOT / "configs/hager.yaml", SMALL + list(extra)).solve(quiet=True)
+
+
+def _tree(d: Path) -> list:
+    return sorted((str(p.relative_to(d)), p.lstat().st_ino) for p in d.rglob("*"))
+
+
+@pytest.mark.parametrize("when, warm", [("open", False), ("open", True), ("verify", True)])
+def test_cache_path_swapped_for_a_symlink_after_it_was_opened(monkeypatch, tmp_path, when,
+                                                              warm):
+    """The attack of the review, made deterministic: right after ocp opened the cache directory
+    (or verified the entry), the directory's path is renamed away and replaced by a symlink to
+    an attacker's directory holding a planted library with a valid manifest. ocp goes on
+    through its descriptors: the planted constructor never runs, nothing is created in or
+    deleted from the attacker's directory, the entry is built (or loaded) in the real one, and
+    the cost is hager's."""
+    cache, planted, marker = tmp_path / "cache", tmp_path / "planted", tmp_path / "marker"
+    _plant(_entry(planted), marker, tmp_path)
+    os.chmod(planted, 0o700)
+    monkeypatch.setenv("OCP_CACHE_DIR", str(cache))
+    if warm:
+        assert _solve_hager().timing["codegen"] == "compiled"
+    before, moved = _tree(planted), tmp_path / "moved"
+
+    def swap():
+        os.rename(cache, moved)
+        cache.symlink_to(planted)
+
+    name = "_open_cache" if when == "open" else "_verify"
+    real = getattr(codegen, name)
+
+    def hooked(*args):
+        out = real(*args)
+        if not moved.exists():
+            swap()
+        return out
+
+    monkeypatch.setattr(codegen, name, hooked)
+    r = _solve_hager()
+    assert moved.exists() and cache.is_symlink()
+    assert not marker.exists()
+    assert r.timing["codegen"] == ("cached" if warm else "compiled")
+    assert abs(r.cost - HAGER_8) < 1e-10
+    assert _tree(planted) == before
+    assert (moved / _entry(cache).name / "lib.so").stat().st_uid == os.getuid()
+    assert not [p for p in os.listdir(moved) if p.startswith(".tmp-")]
+
+
+@pytest.mark.parametrize("what", ["entry after verify", "cache after open",
+                                  "build directory before rename"])
+def test_cache_vanishing_midway_is_no_error(monkeypatch, tmp_path, capsys, what):
+    """The entry deleted between its verification and the load (it is loaded from the verified
+    descriptor), the whole cache directory deleted after it was opened (built in a private
+    directory, one warning line), the build directory deleted before its rename (loaded from
+    the built descriptor): no exception, at most one warning, hager's cost."""
+    cache = tmp_path / "cache"
+    monkeypatch.setenv("OCP_CACHE_DIR", str(cache))
+    if what == "entry after verify":
+        assert _solve_hager().timing["codegen"] == "compiled"
+        name, damage = "_verify", lambda: shutil.rmtree(_entry(cache))
+    elif what == "cache after open":
+        name, damage = "_open_cache", lambda: shutil.rmtree(cache)
+    else:
+        name = "_build"
+
+        def damage():
+            for p in cache.glob(".tmp-*"):
+                shutil.rmtree(p)
+    real = getattr(codegen, name)
+
+    def hooked(*args):
+        out = real(*args)
+        damage()
+        return out
+
+    monkeypatch.setattr(codegen, name, hooked)
+    capsys.readouterr()
+    r = _solve_hager()
+    assert r.timing["codegen"] in ("cached", "compiled"), r.timing
+    assert abs(r.cost - HAGER_8) < 1e-10
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and len(err.strip().splitlines()) <= 1, err
+
+
+def test_two_models_loaded_in_one_process_stay_apart(monkeypatch, tmp_path):
+    """Libraries are loaded through /proc/self/fd/<n>; the dynamic linker knows a library by
+    that string, so a reused descriptor number would silently give the first model's code to
+    the second. Two models compiled in one process each get their own cost."""
+    monkeypatch.setenv("OCP_CACHE_DIR", str(tmp_path / "cache"))
+    for name in ("hager", "lqr_scalar", "hager"):
+        config = ROOT / f"configs/{name}.yaml"
+        on = ocp.load_config(config, SMALL + ["solver.codegen=on"]).solve(quiet=True)
+        off = ocp.load_config(config, SMALL + ["solver.codegen=off"]).solve(quiet=True)
+        assert on.timing["codegen"] in ("cached", "compiled")
+        assert abs(on.cost - off.cost) < 1e-9 * max(1.0, abs(off.cost)), name

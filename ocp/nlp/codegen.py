@@ -5,25 +5,35 @@ depend on the number of intervals, so one compilation serves every mesh of a mod
 key is a SHA-256 of the Functions' serialisation, the CasADi version and the compiler flags.
 Cache directory: $OCP_CACHE_DIR, else $XDG_CACHE_HOME/ocp, else ~/.cache/ocp.
 
-Loading a library runs its code, so the cache is verified before anything is loaded:
-- the directory must be ours, a real directory (lstat: no symlink), not writable by group or
-  others (it is created 0o700); otherwise a one-line warning (once per directory and process)
-  and the library is built in a private temporary directory and removed once loaded;
+Loading a library runs its code, so the cache is verified before anything is loaded, and
+everything goes through open descriptors, never through names that could be swapped:
+- the directory is opened once (``O_DIRECTORY | O_NOFOLLOW``, created 0o700 when missing) and
+  checked by fstat: ours, a directory, not writable by group or others; from then on every
+  operation is relative to that descriptor (``dir_fd=``), and the compiler runs in
+  ``/proc/self/fd/<fd>`` of the build directory, so renaming the path or any ancestor cannot
+  redirect us. Otherwise (or without /proc/self/fd) a one-line warning (once per directory and
+  process) and the library is built in a private temporary directory, removed once loaded;
 - one entry per key, ``ocp_<key[:24]>/`` holding ``lib.so`` and ``manifest.json`` ({key,
   sha256, casadi, flags}), built in ``.tmp-*`` inside the cache and renamed into place (a
-  parallel builder that won the rename is verified and used);
-- before ``casadi.external``: the entry and both files are ours, regular (not symlinks) and
-  not group/other-writable, the manifest names this key and the library's SHA-256 matches.
-  A bad entry of ours (truncated, empty, junk, another model's) is deleted and rebuilt; one
-  that is not ours is left alone and we build elsewhere. Old flat ``ocp_*.so`` are ignored.
+  parallel builder's entry that won the rename is kept);
+- before ``casadi.external``: the entry and both files, opened ``O_NOFOLLOW`` relative to their
+  directory, are ours, regular and not group/other-writable (fstat), the manifest names this
+  key and the SHA-256 of the open library matches; the library is loaded through
+  ``/proc/self/fd/<that descriptor>``, so the bytes hashed are the bytes loaded. A bad entry of
+  ours (truncated, empty, junk, another model's) is deleted and rebuilt; anything in it that is
+  not ours is left alone, with a warning, and we build elsewhere. Any failure in the cache (an
+  entry vanishing, EEXIST, EACCES, ...) ends in a build elsewhere, never an exception. Old
+  flat ``ocp_*.so`` are ignored.
 SIGINT / SIGTERM during a compilation kill the compiler's process group, remove the temporary
 directory and raise :class:`ocp.errors.Interrupted`.
 """
 from __future__ import annotations
 
+import errno
 import hashlib
 import json
 import os
+import secrets
 import shutil
 import stat
 import sys
@@ -113,7 +123,7 @@ def _warn(where: Path, reason: str) -> None:
 
 
 def _owned_problem(st: os.stat_result, kind: str) -> str | None:
-    """Why a file or directory with lstat ``st`` is not trustworthy, or None."""
+    """Why a file or directory with (l/f)stat ``st`` is not trustworthy, or None."""
     want = stat.S_ISDIR if kind == "directory" else stat.S_ISREG
     if stat.S_ISLNK(st.st_mode):
         return "a symlink"
@@ -126,67 +136,202 @@ def _owned_problem(st: os.stat_result, kind: str) -> str | None:
     return None
 
 
-def trusted_cache_dir() -> tuple[Path, str | None]:
-    """The cache directory (created 0o700 when missing) and why it is not trusted, or None."""
+_DIR = os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW | os.O_CLOEXEC
+_FILE = os.O_RDONLY | os.O_NOFOLLOW | os.O_CLOEXEC | os.O_NONBLOCK   # a FIFO never blocks
+
+
+def _proc_path(fd: int) -> str | None:
+    """``/proc/self/fd/<fd>`` if it resolves through the descriptor (Linux), else None."""
+    path = f"/proc/self/fd/{fd}"
+    try:
+        a, b = os.stat(path), os.fstat(fd)
+    except OSError:
+        return None
+    return path if (a.st_dev, a.st_ino) == (b.st_dev, b.st_ino) else None
+
+
+def _open_cache() -> tuple[int | None, str | None]:
+    """The cache directory, created 0o700 when missing, opened once: (its descriptor, None),
+    or (None, why it is not trusted). Everything after this goes through the descriptor
+    (``dir_fd=``, ``/proc/self/fd/<fd>/...``), so renaming the path or any ancestor cannot
+    redirect us."""
     d = cache_dir()
     try:
         try:
-            st = os.lstat(d)
+            fd = os.open(d, _DIR)
         except FileNotFoundError:
             os.makedirs(d, mode=0o700, exist_ok=True)
-            st = os.lstat(d)
-    except OSError as exc:
-        return d, f"cannot create it: {exc.strerror or exc}"
-    return d, _owned_problem(st, "directory")
-
-
-def _verify(entry: Path, key: str) -> Path | None:
-    """``entry/lib.so`` if the entry is a verified build of ``key``, None if absent; raises
-    _Bad otherwise."""
+            fd = os.open(d, _DIR)
+    except OSError as exc:   # ELOOP or ENOTDIR (a symlink, a file), EACCES, ...
+        try:
+            problem = _owned_problem(os.lstat(d), "directory") or \
+                f"cannot open it: {exc.strerror or exc}"
+        except OSError:   # nothing there, and it cannot be made (under a file, say)
+            problem = f"cannot create it: {exc.strerror or exc}"
+        return None, problem
     try:
-        st = os.lstat(entry)
+        problem = _owned_problem(os.fstat(fd), "directory")
+        if problem is None and _proc_path(fd) is None:
+            problem = "no /proc/self/fd to use it by descriptor"
+    except OSError as exc:
+        problem = f"cannot stat it: {exc.strerror or exc}"
+    if problem:
+        os.close(fd)
+        return None, problem
+    return fd, None
+
+
+def trusted_cache_dir() -> tuple[Path, str | None]:
+    """The cache directory (created 0o700 when missing) and why it is not trusted, or None."""
+    fd, problem = _open_cache()
+    if fd is not None:
+        os.close(fd)
+    return cache_dir(), problem
+
+
+def _open_at(dfd: int, name: str, kind: str) -> int:
+    """``name`` in the directory ``dfd`` opened without following a symlink and checked by
+    fstat (ours, a ``kind``, not group/other-writable); raises _Bad (``ours``: the thing is
+    ours, so a bad entry holding it may be deleted) or FileNotFoundError."""
+    try:
+        fd = os.open(name, _DIR if kind == "directory" else _FILE, dir_fd=dfd)
+    except FileNotFoundError:
+        raise
+    except OSError as exc:   # ELOOP (a symlink), ENOTDIR (a file), EACCES, ...
+        try:
+            st = os.lstat(name, dir_fd=dfd)
+        except FileNotFoundError:
+            raise
+        except OSError:
+            raise _Bad(f"{name}: {exc.strerror or exc}", False) from None
+        raise _Bad(f"{name}: {_owned_problem(st, kind) or exc.strerror or exc}",
+                   st.st_uid == os.getuid()) from None
+    try:
+        st = os.fstat(fd)
+        problem = _owned_problem(st, kind)
+    except OSError as exc:
+        st, problem = None, exc.strerror or str(exc)
+    if problem:
+        os.close(fd)
+        raise _Bad(f"{name}: {problem}", st is not None and st.st_uid == os.getuid())
+    return fd
+
+
+def _read_fd(fd: int, limit: int | None = None) -> bytes:
+    """The whole content of the open file ``fd`` (from offset 0), at most ``limit`` bytes."""
+    parts, offset = [], 0
+    while limit is None or offset < limit:
+        chunk = os.pread(fd, 1 << 20, offset)
+        if not chunk:
+            break
+        parts.append(chunk)
+        offset += len(chunk)
+    return b"".join(parts)
+
+
+def _sha256_fd(fd: int) -> str:
+    h, offset = hashlib.sha256(), 0
+    while chunk := os.pread(fd, 1 << 20, offset):
+        h.update(chunk)
+        offset += len(chunk)
+    return h.hexdigest()
+
+
+def _verify(dfd: int, name: str, key: str) -> tuple[int, str] | None:
+    """(an open descriptor of ``name/lib.so`` in the cache ``dfd``, its SHA-256) if the entry
+    is a verified build of ``key``; None if it is absent; raises _Bad otherwise. The library
+    is hashed through the descriptor returned, which is what gets loaded."""
+    try:
+        efd = _open_at(dfd, name, "directory")
     except FileNotFoundError:
         return None
-    except OSError as exc:
-        raise _Bad(f"cannot stat it: {exc.strerror}", False) from None
-    problem = _owned_problem(st, "directory")
-    if problem:   # ours (a symlink or junk we made, say) is deleted, never followed
-        raise _Bad(problem, st.st_uid == os.getuid())
-    so, manifest = entry / "lib.so", entry / "manifest.json"
-    for path in (so, manifest):
+    except _Bad as bad:
+        raise _Bad(str(bad).split(": ", 1)[-1], bad.ours) from None
+    so, ok = None, False
+    try:
         try:
-            problem = _owned_problem(os.lstat(path), "regular file")
-        except OSError as exc:
-            problem = exc.strerror or str(exc)
-        if problem:
-            raise _Bad(f"{path.name}: {problem}", True)
-    try:
-        meta = json.loads(manifest.read_text())
-        want_key, want_sha = meta["key"], meta["sha256"]
-    except (OSError, ValueError, KeyError, TypeError):
-        raise _Bad("manifest.json: unreadable", True) from None
-    if want_key != key:
-        raise _Bad("manifest.json: built for another model", True)
-    if hashlib.sha256(so.read_bytes()).hexdigest() != want_sha:
-        raise _Bad("lib.so: SHA-256 differs from the manifest's", True)
-    return so
+            so = _open_at(efd, "lib.so", "regular file")
+            mfd = _open_at(efd, "manifest.json", "regular file")
+        except FileNotFoundError as exc:
+            raise _Bad(f"{Path(exc.filename or 'lib.so').name}: missing", True) from None
+        try:
+            meta = json.loads(_read_fd(mfd, 1 << 16))
+            want_key, want_sha = meta["key"], meta["sha256"]
+        except (OSError, ValueError, KeyError, TypeError):
+            raise _Bad("manifest.json: unreadable", True) from None
+        finally:
+            os.close(mfd)
+        if want_key != key:
+            raise _Bad("manifest.json: built for another model", True)
+        sha = _sha256_fd(so)
+        if sha != want_sha:
+            raise _Bad("lib.so: SHA-256 differs from the manifest's", True)
+        ok = True
+        return so, sha
+    except OSError as exc:   # a read error, or the entry going away under us: rebuild
+        raise _Bad(exc.strerror or str(exc), True) from None
+    finally:
+        os.close(efd)
+        if so is not None and not ok:
+            os.close(so)
 
 
-def _remove(path: Path) -> None:
-    """Delete a file, a symlink (not its target) or a directory tree of ours."""
+def _remove(dfd: int, name: str) -> None:
+    """Delete ``name`` in the directory ``dfd``: a file, a symlink (not its target) or a
+    directory tree (never following a symlink); errors (it vanished, ...) are ignored."""
     try:
-        if stat.S_ISDIR(os.lstat(path).st_mode):
-            shutil.rmtree(path, ignore_errors=True)
-        else:
-            os.unlink(path)
+        st = os.lstat(name, dir_fd=dfd)
+        if not stat.S_ISDIR(st.st_mode):
+            os.unlink(name, dir_fd=dfd)
+            return
+        fd = os.open(name, _DIR, dir_fd=dfd)
+    except OSError:
+        return
+    try:
+        if os.path.samestat(os.fstat(fd), st):
+            for child in os.listdir(fd):
+                _remove(fd, child)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
+    try:
+        os.rmdir(name, dir_fd=dfd)
     except OSError:
         pass
 
 
-def _load(names, so: Path) -> list[ca.Function]:
+_kept: dict[str, int] = {}
+"""SHA-256 -> the open descriptor a library was loaded through, kept for the process: the
+dynamic linker knows a loaded library by its path string, so ``/proc/self/fd/./<n>`` must never
+name other bytes later (a reused descriptor number would silently give the first library)."""
+
+
+def _load_fd(names, so: int, sha: str) -> list[ca.Function]:
+    """Load the verified library open as ``so`` (consumed) through ``/proc/self/fd``: the
+    bytes hashed are the bytes loaded, whatever happens to the names meanwhile."""
+    import ctypes
+    fd = _kept.get(sha)
+    if fd is None:
+        fd = so
+    else:   # the same bytes are loaded already, through the kept descriptor
+        os.close(so)
+    # "/./": CasADi appends ".so" to a name without a dot
+    path = f"/proc/self/fd/./{fd}"
+    if _kept.get(sha) != fd:
+        try:   # dlopen it by this exact name first: CasADi's fallbacks (./<path>) never run
+            ctypes.CDLL(path)
+        except OSError as exc:
+            os.close(fd)
+            raise RuntimeError(f"dlopen refused it: {exc}") from None
+        _kept[sha] = fd
+    return _load(names, path)
+
+
+def _load(names, so: str) -> list[ca.Function]:
     # finite differences only so that CasADi can build (never evaluate, see ocp.nlp.assembly) the
     # derivative Functions nlpsol creates by default
-    return [ca.external(n, str(so), {"enable_fd": True}) for n in names]
+    return [ca.external(n, so, {"enable_fd": True}) for n in names]
 
 
 def compile_functions(make, names: list[str], key: str, on_compile=None,
@@ -198,21 +343,35 @@ def compile_functions(make, names: list[str], key: str, on_compile=None,
     load). Raises CodegenUnavailable without a working compiler or when it fails.
     ``on_compile(where)`` is called before a compilation; a cached library is used even when no
     compiler is installed any more."""
-    d, distrust = trusted_cache_dir()
-    entry = d / f"ocp_{key[:24]}"
-    distrusted = d
-    if distrust is None:
+    d = cache_dir()
+    dfd, distrust = _open_cache()
+    try:
+        return _compile(make, names, key, on_compile, decide, d, dfd, distrust)
+    finally:
+        if dfd is not None:
+            os.close(dfd)
+
+
+def _compile(make, names, key, on_compile, decide, d: Path, dfd: int | None,
+             distrust: str | None) -> tuple[list[ca.Function], str]:
+    name = f"ocp_{key[:24]}"
+    entry, distrusted = d / name, d
+    if dfd is not None:
         try:
-            so = _verify(entry, key)
-            if so is not None:
-                return _load(names, so), "cached"
+            found = _verify(dfd, name, key)
+            if found is not None:
+                return _load_fd(names, *found), "cached"
         except _Bad as bad:
             if bad.ours:
-                _remove(entry)
-            else:
+                _remove(dfd, name)
+            else:   # never deleted: not ours
                 distrust, distrusted = str(bad), entry
         except RuntimeError:   # a verified library CasADi cannot use: rebuild it
-            _remove(entry)
+            _remove(dfd, name)
+        except OSError as exc:   # anything else racing us: build elsewhere
+            distrust = f"cannot use it: {exc.strerror or exc}"
+        if distrust is not None:
+            dfd = None
     cc = compiler()
     if cc is None:
         raise CodegenUnavailable("no C compiler found (set CC, or install cc/gcc/clang)")
@@ -227,84 +386,139 @@ def compile_functions(make, names: list[str], key: str, on_compile=None,
                    else "in a private temporary directory")
     try:
         with raising():
-            if distrust is None:
-                return _build_cached(functions, names, cc, d, entry, key), "compiled"
-            tmp = tempfile.mkdtemp(prefix="ocp-")
-            try:
-                return _load(names, _build(functions, cc, Path(tmp), key)), "compiled"
-            finally:   # dlopen keeps the mapping: nothing is left behind
-                shutil.rmtree(tmp, ignore_errors=True)
-    except OSError as exc:   # an unwritable cache directory, a vanished compiler
-        where = d if distrust is None else "a temporary directory"
-        raise CodegenUnavailable(f"cannot build in {where}: {exc}") from None
+            if dfd is not None:
+                try:
+                    return _build_cached(functions, names, cc, dfd, name, key), "compiled"
+                except OSError as exc:   # the cache failed us midway (races, EACCES, ENOSPC)
+                    _warn(d, f"cannot build in it: {exc.strerror or exc}")
+            return _build_private(functions, names, cc, key), "compiled"
+    except CodegenUnavailable:
+        raise
+    except OSError as exc:   # an unwritable temporary directory, a vanished compiler
+        raise CodegenUnavailable(f"cannot build in a temporary directory: {exc}") from None
     except RuntimeError as exc:   # CasADi refused the fresh library
         detail = " ".join(str(exc).split())[:200]
         raise CodegenUnavailable(f"cannot load the compiled library: {detail}") from None
 
 
-def _build_cached(functions: list, names, cc: str, d: Path, entry: Path,
+def _build_cached(functions: list, names, cc: str, dfd: int, name: str,
                   key: str) -> list[ca.Function]:
-    """Build in ``d/.tmp-*``, rename it to ``entry`` and load it."""
-    _remove_stale(d)
-    tmp = Path(tempfile.mkdtemp(prefix=".tmp-", dir=d))
+    """Build in ``.tmp-*`` inside the cache ``dfd``, rename it to ``name`` and load the
+    library through the descriptor it was hashed from."""
+    _remove_stale(dfd)
+    tmp = f".tmp-{secrets.token_hex(8)}"
+    os.mkdir(tmp, 0o700, dir_fd=dfd)
     try:
-        so = _build(functions, cc, tmp, key)
-        for _ in range(2):
-            try:
-                os.rename(tmp, entry)
-                return _load(names, entry / "lib.so")
-            except OSError:   # a parallel build won the rename, or junk of ours is there
+        try:
+            tfd = _open_at(dfd, tmp, "directory")
+        except _Bad as bad:
+            raise OSError(errno.EPERM, str(bad)) from None
+        try:
+            so, sha = _build(functions, cc, tfd, _proc_path(tfd) or "", key)
+        finally:
+            os.close(tfd)
+        try:
+            for attempt in range(2):
                 try:
-                    winner = _verify(entry, key)
-                    if winner is not None:
-                        return _load(names, winner)
-                except _Bad as bad:
-                    if not bad.ours:
+                    os.rename(tmp, name, src_dir_fd=dfd, dst_dir_fd=dfd)
+                    break
+                except OSError:   # an entry is there (a parallel build's, or junk of ours)
+                    if attempt:
                         break
-                    _remove(entry)
-        return _load(names, so)   # from the temporary directory, removed once loaded
+                    try:
+                        found = _verify(dfd, name, key)
+                    except _Bad as bad:
+                        if not bad.ours:
+                            break
+                        _remove(dfd, name)
+                        continue
+                    if found is not None:   # a parallel build's: it stays, ours goes
+                        os.close(found[0])
+                        break
+        except OSError:
+            pass   # the cache entry is a nicety: the library is loaded by descriptor
+        return _load_fd(names, so, sha)
     finally:
-        if tmp.exists():
-            shutil.rmtree(tmp, ignore_errors=True)
+        _remove(dfd, tmp)
 
 
-def _remove_stale(d: Path) -> None:
+def _build_private(functions: list, names, cc: str, key: str) -> list[ca.Function]:
+    """Build in a private temporary directory and load the library; nothing is left."""
+    tmp = tempfile.mkdtemp(prefix="ocp-")
+    try:
+        tfd = os.open(tmp, _DIR)
+        try:
+            proc = _proc_path(tfd)
+            so, sha = _build(functions, cc, tfd, proc or tmp, key)
+        finally:
+            os.close(tfd)
+        if proc:
+            return _load_fd(names, so, sha)
+        os.close(so)
+        return _load(names, os.path.join(tmp, "lib.so"))   # dlopen keeps the mapping
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _remove_stale(dfd: int) -> None:
     """Delete our ``.tmp-*`` build directories older than STALE_TMP_S (a killed build's)."""
     now = time.time()
-    for p in d.glob(".tmp-*"):
+    for name in os.listdir(dfd):
+        if not name.startswith(".tmp-"):
+            continue
         try:
-            st = os.lstat(p)
+            st = os.lstat(name, dir_fd=dfd)
         except OSError:
             continue
         if st.st_uid == os.getuid() and now - st.st_mtime > STALE_TMP_S:
-            _remove(p)
+            _remove(dfd, name)
 
 
-def _build(functions: list, cc: str, out: Path, key: str) -> Path:
-    """Generate and compile ``out/lib.so`` with its ``manifest.json``; the library's path."""
-    cg = ca.CodeGenerator(f"ocp_{key[:24]}.c", {"with_header": False})
+def _build(functions: list, cc: str, bfd: int, where: str, key: str) -> tuple[int, str]:
+    """Generate and compile ``lib.so`` with its ``manifest.json`` in the directory open as
+    ``bfd`` (``where``: a path to it, ``/proc/self/fd/<bfd>`` on Linux); (an open descriptor
+    of the library, its SHA-256)."""
+    if not where:
+        raise OSError(errno.ENOENT, "no /proc/self/fd path for the build directory")
+    src = f"ocp_{key[:24]}.c"
+    cg = ca.CodeGenerator(src, {"with_header": False})
     for f in functions:
         cg.add(f)
-    src = cg.generate(str(out) + os.sep)
-    so = out / "lib.so"
-    returncode, err = _run([cc, *FLAGS, src, "-o", str(so), "-lm"])
-    os.unlink(src)
+    cg.generate(where + os.sep)
+    # the compiler runs in the directory itself (chdir through the descriptor), relative names
+    returncode, err = _run([cc, *FLAGS, src, "-o", "lib.so", "-lm"], where, bfd)
+    try:
+        os.unlink(src, dir_fd=bfd)
+    except FileNotFoundError:
+        pass
     if returncode != 0:
         detail = " ".join(err.split())[:300] or f"exit status {returncode}"
         raise CodegenUnavailable(f"{Path(cc).name} failed: {detail}")
-    manifest = {"key": key, "sha256": hashlib.sha256(so.read_bytes()).hexdigest(),
-                "casadi": ca.__version__, "flags": list(FLAGS)}
-    (out / "manifest.json").write_text(json.dumps(manifest, indent=1))
-    os.chmod(so, 0o700)
-    return so
+    so = os.open("lib.so", _FILE, dir_fd=bfd)
+    try:
+        st = os.fstat(so)
+        if not stat.S_ISREG(st.st_mode) or st.st_uid != os.getuid():
+            raise OSError(errno.EPERM, "the compiler's lib.so is not our regular file")
+        os.fchmod(so, 0o700)
+        sha = _sha256_fd(so)
+        manifest = {"key": key, "sha256": sha, "casadi": ca.__version__, "flags": list(FLAGS)}
+        mfd = os.open("manifest.json", os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW
+                      | os.O_CLOEXEC, 0o600, dir_fd=bfd)
+        with os.fdopen(mfd, "w") as fh:
+            fh.write(json.dumps(manifest, indent=1))
+    except BaseException:
+        os.close(so)
+        raise
+    return so, sha
 
 
-def _run(cmd: list[str]) -> tuple[int, str]:
-    """Run the compiler in its own session; on any exception (a signal) kill its group."""
+def _run(cmd: list[str], cwd: str, keep_fd: int) -> tuple[int, str]:
+    """Run the compiler in its own session in ``cwd`` (``keep_fd`` stays open in it, so that
+    a ``/proc/self/fd/<keep_fd>`` cwd resolves); on any exception (a signal) kill its group."""
     import subprocess
     proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, text=True, errors="replace",
-                            start_new_session=True)
+                            start_new_session=True, cwd=cwd, pass_fds=(keep_fd,))
     try:
         out, _ = proc.communicate()
     except BaseException:
