@@ -80,15 +80,19 @@ def _plot(args) -> int:
     from .errors import OcpError
     from .output.plots import FIGURES, compare_results, plot_results
 
-    if len(args.results) > 1:
-        for p in compare_results(args.results, args.format, args.out):
-            print(p)
-        return EXIT_OK
-    results = Path(args.results[0])
     bad = [w for w in args.what or [] if w not in FIGURES]
     if bad:
         raise OcpError(f"unknown figure {bad[0]}", hint="choose from " + ", ".join(FIGURES))
-    for p in plot_results(results, args.what, args.format):
+    try:   # the directories are read through ocp.output.bundle's checks first
+        paths = (compare_results(args.results, args.format, args.out)
+                 if len(args.results) > 1 else
+                 plot_results(Path(args.results[0]), args.what, args.format))
+    except (KeyError, TypeError, ValueError, IndexError) as exc:
+        if isinstance(exc, OcpError):
+            raise
+        raise OcpError(f"inconsistent results, cannot draw them ({type(exc).__name__}: "
+                       f"{str(exc)[:80]})", file=str(args.results[0])) from None
+    for p in paths:
         print(p)
     return EXIT_OK
 
@@ -156,11 +160,15 @@ def _solve(args) -> int:
     import dataclasses
 
     from .output.bundle import Bundle
+    from .errors import OcpError
     from .frontend.config import load_config
     from .signals import raising
     from .output.report import refinement_table, summary_table, write_result
     from .solver.driver import solve
 
+    if args.out is not None and not args.out.strip():
+        raise OcpError("--out is empty", hint="give a directory, or leave --out out to use "
+                       "the config's output")
     config = load_config(args.config, args.overrides)
     # a signal while building or compiling unwinds (the staged bundle removed, exit 130/143);
     # once Ipopt runs it stops Ipopt at the next iterate, and the run is still written

@@ -24,7 +24,19 @@ class OcpError(ValueError):
             where += ": "
         key = f"{self.key}: " if self.key else ""
         hint = f" ({self.hint})" if self.hint else ""
-        return f"{where}{key}{self.message}{hint}"
+        return printable(f"{where}{key}{self.message}{hint}")
+
+
+_UNPRINTABLE = {c: f"\\x{c:02x}" for c in (*range(0x20), 0x7f)} | {
+    c: f"\\u{c:04x}" for c in (*range(0x80, 0xa0), 0x200e, 0x200f, *range(0x202a, 0x202f),
+                                *range(0x2066, 0x206a))}
+
+
+def printable(text: str) -> str:
+    """``text`` with control characters and bidirectional overrides escaped (\\x1b,
+    \\u202e): user text echoed in a message cannot move the cursor, recolour the terminal or
+    reorder what is shown."""
+    return text.translate(_UNPRINTABLE)
 
 
 class SolveFailed(RuntimeError):

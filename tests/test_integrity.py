@@ -257,3 +257,156 @@ def test_ipopt_log_is_written_inside_the_results(tmp_path, root):
     s, _ = read_results(out)
     assert s["ipopt_options"]["output_file"] == "ipopt.log"
     assert s["ipopt_options"]["option_file_name"] == ""
+
+
+# found by the attacker's review of the first fixes ---------------------------------------
+@pytest.mark.parametrize("planted", ["another tool's summary.json", "a file added later"])
+def test_out_with_files_ocp_did_not_write_is_refused(two_runs, tmp_path, root, planted):
+    """A directory is replaced only when it holds nothing but what ocp writes there: with a
+    foreign summary.json next to a thesis, or a note added to an earlier results directory,
+    --out is refused (exit 2, before the solve) and every file stays."""
+    d = tmp_path / "d"
+    if planted == "a file added later":
+        _copy(two_runs / "a", d)
+    else:
+        d.mkdir()
+        (d / "summary.json").write_text('{"tool": "other"}')
+    (d / "thesis.tex").write_text("precious")
+    p = _ocp("solve", str(root / "configs/hager.yaml"), "--out", str(d), *HAGER)
+    assert p.returncode == 2 and "thesis.tex" in p.stderr, p.stderr
+    assert (d / "thesis.tex").read_text() == "precious" and (d / "summary.json").exists()
+
+
+def test_a_file_written_into_out_during_the_solve_stops_the_commit(tmp_path, root,
+                                                                  monkeypatch):
+    """The target is checked again just before the commit: a file the user writes there while
+    ocp solves is kept, the run goes to a rescue directory, exit 2."""
+    import ocp.output.report as report_module
+    out = tmp_path / "out"
+    out.mkdir()
+    real = report_module.write_result
+
+    def user_writes_then(result, directory, *args, **kw):
+        (out / "notes.txt").write_text("mine")
+        return real(result, directory, *args, **kw)
+    monkeypatch.setattr(report_module, "write_result", user_writes_then)
+    code = cli.main(["solve", str(root / "configs/hager.yaml"), "--out", str(out), *HAGER])
+    assert code == 2 and (out / "notes.txt").read_text() == "mine"
+    assert sorted(x.name for x in out.iterdir()) == ["notes.txt"]
+
+
+def test_overlays_never_follow_a_planted_compare_symlink(two_runs, tmp_path):
+    """`ocp plot A B` with A/compare a symlink to someone's directory: refused (exit 2), the
+    target untouched."""
+    a = _copy(two_runs / "a", tmp_path / "a")
+    victim = tmp_path / "victim"
+    victim.mkdir()
+    (victim / "compare_states.png").write_text("keep")
+    os.symlink(victim, a / "compare")
+    p = _ocp("plot", str(a), str(two_runs / "b"))
+    assert p.returncode == 2 and "symlink" in p.stderr, p.stderr
+    assert sorted(x.name for x in victim.iterdir()) == ["compare_states.png"]
+    assert (victim / "compare_states.png").read_text() == "keep"
+
+
+def test_plot_follows_the_umask_and_leaves_no_staging(two_runs, tmp_path):
+    """`ocp plot DIR` gives plots/ the umask's mode (0755 with 022), and replacing a plots/
+    symlink removes the link itself: no .plots.tmp-* entry is left, the target untouched."""
+    d = _copy(two_runs / "a", tmp_path / "d")
+    victim = tmp_path / "victim"
+    victim.mkdir()
+    os.symlink(victim, d / "plots")
+    p = subprocess.run(f"umask 022; exec {sys.executable} -m ocp plot {d} --what states",
+                       shell=True, capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert (d / "plots").stat().st_mode & 0o777 == 0o755 and not (d / "plots").is_symlink()
+    assert not [x for x in d.iterdir() if x.name.startswith(".")]
+    assert list(victim.iterdir()) == []
+
+
+def _rewrite(d, summary=None, arrays=None):
+    """Replace a results directory's files by a summary dict and/or arrays (same run id)."""
+    s = json.loads((d / "summary.json").read_text())
+    z = dict(np.load(d / "solution.npz"))
+    if summary is not None:
+        s = summary(s)
+        (d / "summary.json").write_text(json.dumps(s))
+    if arrays is not None:
+        np.savez(d / "solution.npz", **arrays(z))
+
+
+@pytest.mark.parametrize("damage", [
+    "no run ids", "compressed bomb", "lam_x missing", "t as strings", "json nested 100k",
+    "variables missing", "arcs not records", "a state missing"])
+def test_crafted_results_are_input_errors(two_runs, tmp_path, root, damage):
+    """Result files crafted to pass the run-id check but break a reader (the review's list):
+    a pair without run ids (legacy or mixed), a deflate member declaring 100x its size, a
+    missing multiplier array, strings where numbers belong, JSON nested 100,000 deep, a
+    summary without its variables, arcs that are not records, a state's array missing: all
+    exit 2 with the directory named, never a traceback (without lam_x the figures need
+    nothing missing and the warm start interpolates instead: exit 0)."""
+    d = _copy(two_runs / "a", tmp_path / "d")
+    if damage == "no run ids":
+        _rewrite(d, lambda s: {k: v for k, v in s.items() if k != "run_id"},
+                 lambda z: {k: v for k, v in z.items() if k != "run_id"})
+    elif damage == "compressed bomb":
+        z = dict(np.load(d / "solution.npz"))
+        z["pad"] = np.zeros(2_000_000)
+        np.savez_compressed(d / "solution.npz", **z)
+    elif damage == "lam_x missing":
+        _rewrite(d, arrays=lambda z: {k: v for k, v in z.items() if k != "nlp/lam_x"})
+    elif damage == "t as strings":
+        _rewrite(d, arrays=lambda z: {**z, "t": z["t"].astype(str)})
+    elif damage == "json nested 100k":
+        run_id = json.loads((d / "summary.json").read_text())["run_id"]
+        (d / "summary.json").write_text('{"run_id": "%s", "x": ' % run_id + "[" * 100_000
+                                        + "]" * 100_000 + "}")
+    elif damage == "variables missing":
+        _rewrite(d, lambda s: {k: v for k, v in s.items() if k != "variables"})
+    elif damage == "arcs not records":
+        _rewrite(d, lambda s: {**s, "arcs": {"u": 5}})
+    else:
+        _rewrite(d, arrays=lambda z: {k: v for k, v in z.items() if k != "x"})
+    for args in (("plot", str(d)),
+                 ("solve", str(root / "configs/hager.yaml"), "--out", str(tmp_path / "o"),
+                  *HAGER, "--warm-start", str(d))):
+        p = _ocp(*args, timeout=60)
+        if damage == "lam_x missing":   # not needed to draw; the warm start interpolates
+            assert p.returncode == 0 and "Traceback" not in p.stderr, p.stderr
+            continue
+        assert p.returncode == 2 and "Traceback" not in p.stderr, (args, p.stderr)
+        assert str(d) in p.stderr
+
+
+def test_a_guess_that_overflows_is_an_input_error(tmp_path):
+    """guess: exp(1000 t) is inf at the later nodes: exit 2 naming states.x.guess, not a solve
+    that fails with NaN."""
+    (tmp_path / "p.yaml").write_text(textwrap.dedent("""\
+        name: toy
+        states:
+          x: {initial: 0, guess: "exp(1000*t)"}
+        controls:
+          u: {}
+        dynamics: {x: u}
+        time: {final: 1}
+        objective: {running: "u^2 + x^2"}
+        """))
+    (tmp_path / "c.yaml").write_text("problem: p.yaml\ntranscription: {intervals: 8}\n")
+    p = _ocp("solve", str(tmp_path / "c.yaml"), "--out", str(tmp_path / "o"), "--quiet")
+    assert p.returncode == 2 and "states.x.guess" in p.stderr and "not finite" in p.stderr
+
+
+def test_messages_escape_control_characters():
+    """User text echoed in an error (a key with an ANSI escape, a bidi override, a newline)
+    is printed escaped: one line, no terminal control."""
+    from ocp.errors import OcpError
+    text = str(OcpError("unknown key 'a\x1b[31mb\u202ec\nd'", key="x"))
+    assert "\x1b" not in text and "\u202e" not in text and "\n" not in text
+    assert "\\x1b[31m" in text and "\\u202e" in text
+
+
+def test_absurd_integers_are_refused_cleanly(root):
+    """transcription.intervals = 10^400 (beyond a float) is the size check's input error."""
+    p = _ocp("solve", str(root / "configs/hager.yaml"), "--quiet", "--out", "/tmp/never",
+             "--set", "transcription.intervals=1" + "0" * 400, timeout=60)
+    assert p.returncode == 2 and "10^400" in p.stderr and "Traceback" not in p.stderr

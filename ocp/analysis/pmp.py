@@ -130,8 +130,9 @@ def pmp_checks(nlp: NLP, ham: Hamiltonian, tr, cs: Costates, w, lam_g, lam_x) ->
             nb[1:] |= near[i, :-1]
             nb[:-1] |= near[i, 1:]
             keep &= ~(~near[i] & nb)
-    if ham.autonomous:
-        out["hamiltonian_constant"] = _check(np.ptp(H[keep]) / scale, 1e-2)
+    if ham.autonomous:   # no node satisfies the minimum condition (far from optimal): nan
+        spread = np.ptp(H[keep]) / scale if keep.any() else float("nan")
+        out["hamiltonian_constant"] = _check(spread, 1e-2)
     if m.free_tf:
         dphi = ca.Function("dphi", [m.xf, m.tf], [ca.jacobian(m.sense * m.terminal, m.tf)])
         bc = nlp.functions["bc"]
@@ -141,7 +142,8 @@ def pmp_checks(nlp: NLP, ham: Hamiltonian, tr, cs: Costates, w, lam_g, lam_x) ->
         dPhi = float(dphi(tr.x[:, -1], tr.tf)) + float(
             np.dot(np.array(dbc(tr.x[:, 0], tr.x[:, -1], tr.tf)).ravel(), nu_bc)) \
             + float(lam_x[nlp.w_index["tf"][0]])
-        out["hamiltonian_free_final_time"] = _check(np.abs(H[keep] + dPhi).max() / scale, 1e-2)
+        out["hamiltonian_free_final_time"] = _check(
+            np.abs(H[keep] + dPhi).max() / scale if keep.any() else float("nan"), 1e-2)
     for key in ("hamiltonian_constant", "hamiltonian_free_final_time"):
         if key in out:
             out[key]["nodes_excluded"] = int((~keep).sum())

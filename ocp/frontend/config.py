@@ -88,6 +88,8 @@ def apply_overrides(tree: Tree, overrides) -> Tree:
             value = load_scalar(text)
         except yaml.YAMLError:
             raise OcpError(f"--set: cannot parse value '{text}'", file=tree.file, key=key) from None
+        except OcpError as exc:   # a tag, a date, a 5000-digit integer
+            raise OcpError(f"--set: {exc.message}", file=tree.file, key=key) from None
         node = data
         for p in parts[:-1]:
             if not isinstance(node.get(p), dict):

@@ -104,7 +104,10 @@ class _Compiler:
         if isinstance(node, ast.Constant):
             if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
                 raise self.fail(f"only numbers are allowed as literals, not {node.value!r}")
-            value = float(node.value)
+            try:
+                value = float(node.value)
+            except OverflowError:   # an integer literal of 400 digits
+                value = math.inf
             if not math.isfinite(value):
                 raise self.fail("non-finite number literal")
             return ca.SX(value)

@@ -17,7 +17,7 @@ from .boundary import ALIASES, Boundaries
 from .merge import Merger
 from .spec import ProblemSpec, parse_problem
 from .spec_types import OBJECTIVE_KEYS, PROBLEM_KEYS, Expr, ObjectiveSpec
-from .spec_values import _identifier, _named_exprs, _opt_expr
+from .spec_values import _identifier, _named_exprs, _opt_expr, problem_name
 from .yamlio import View, load_file, load_text, same_name
 
 MULTI_KEYS = PROBLEM_KEYS + ("phases", "linkages", "continuity")
@@ -205,7 +205,7 @@ def _continuity(root: View, phases: list[PhaseSpec]) -> tuple[tuple[int, str], .
 def parse_multi(root: View) -> MultiPhaseSpec:
     """Validate a multi-phase problem document (one with a ``phases:`` key)."""
     root.mapping(MULTI_KEYS, required=("name", "phases", "objective"))
-    name = root["name"].text()
+    name = problem_name(root["name"])
     source = root["source"].text() if root.get("source") is not None else ""
     if root.get("description") is not None:
         root["description"].text()

@@ -17,6 +17,7 @@ from .spec_types import (CONTROL_KEYS, FREE, MECHANICS_KEYS, MUSCLE_KEYS,  # noq
                          ProblemSpec, TimeSpec, Variable)
 from .spec_values import (_expr, _named_exprs, _objective, _time, _time_missing,  # noqa: F401
                           _variable)
+from .spec_values import problem_name
 from .yamlio import View, load_file, load_text, same_name
 
 
@@ -28,7 +29,7 @@ def parse_problem(root: View, phase: bool = False) -> ProblemSpec:
         raise root["phases"].error("this is a multi-phase problem",
                                    "load it with ocp.frontend.phases.load_problem_any")
     root.mapping(PROBLEM_KEYS, required=("name",) if phase else ("name", "objective"))
-    name = root["name"].text()
+    name = problem_name(root["name"])
     source = root["source"].text() if root.get("source") is not None else ""
     if root.get("description") is not None:
         root["description"].text()

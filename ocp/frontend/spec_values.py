@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import keyword
+import re
 
 from .expr import RESERVED
 from .spec_types import (CONTROL_KEYS, FREE, OBJECTIVE_KEYS, TIME_KEYS, VARIABLE_KEYS,
@@ -134,3 +135,17 @@ def _objective(v: View, optional: bool = False) -> ObjectiveSpec:
     if term is None and run is None and not optional:
         raise v.error("objective needs 'terminal', 'running' or both")
     return ObjectiveSpec(v.where(), sense, term, run)
+
+
+_PROBLEM_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.+-]{0,99}")
+
+
+def problem_name(v: View) -> str:
+    """A problem's ``name``: it names the default results directory (results/<name>) and is
+    printed, so it is a plain file name: letters, digits, _ . + -, starting with a letter or
+    digit, no '..', at most 100 characters."""
+    name = v.text()
+    if not _PROBLEM_NAME.fullmatch(name) or ".." in name:
+        raise v.error(f"'{name[:40]}' is not a valid problem name",
+                      "use letters, digits, _ . + - (it names results/<name>)")
+    return name

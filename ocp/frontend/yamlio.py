@@ -48,8 +48,12 @@ for _loader in {PyLoader, Loader}:
 
 
 def load_scalar(text: str):
-    """Parse one YAML value (for --set) with the same rules as the files."""
-    return yaml.load(text, Loader=Loader)
+    """Parse one YAML value (for --set) with the same rules as the files (an OcpError for a
+    value a file may not hold either)."""
+    node = yaml.compose(text, Loader=Loader)
+    if node is None:
+        return None
+    return _build(node, "--set", (), {}, [0], 0, {})
 
 
 @dataclass(frozen=True)
@@ -101,7 +105,27 @@ def _build(node, file: str, path: tuple, marks: dict, budget: list, depth: int,
     if isinstance(node, yaml.SequenceNode):
         return [_build(v, file, path + (i,), marks, budget, depth + 1, renamed)
                 for i, v in enumerate(node.value)]
-    return yaml.constructor.SafeConstructor().construct_object(node)
+    return _scalar(node, file, path)
+
+
+# the scalar types a problem or config holds; any other tag (!!python/object, !!binary,
+# !!timestamp, ...) is refused rather than constructed
+SCALAR_TAGS = frozenset("tag:yaml.org,2002:" + t for t in ("str", "int", "float", "bool", "null"))
+
+
+def _scalar(node, file: str, path: tuple):
+    """A scalar node as a Python value: strings, numbers, booleans, null; an unknown tag, a
+    date, an integer too long to convert is a located input error."""
+    where = dict(file=file, line=node.start_mark.line + 1, column=node.start_mark.column + 1,
+                 key=_dotted(path) or None)
+    if node.tag not in SCALAR_TAGS:
+        kind = node.tag.rsplit(":", 1)[-1] if node.tag.startswith("tag:yaml.org") else node.tag
+        raise OcpError(f"values are strings, numbers, true/false or null, not {kind[:40]}",
+                       hint="quote it to make it a string", **where)
+    try:
+        return yaml.constructor.SafeConstructor().construct_object(node)
+    except (ValueError, yaml.YAMLError) as exc:   # 5000-digit integers, ...
+        raise OcpError(f"cannot read this value ({str(exc)[:60]})", **where) from None
 
 
 def same_name(a: str, line_a, b: str, line_b) -> str:

@@ -5,7 +5,10 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
+import numpy as np
+
 from ..dae.index1 import build_dae
+from ..errors import OcpError
 from ..frontend.config import Config
 from ..model.compile import Model, compile_model
 from ..transcription.collocation import scheme
@@ -32,5 +35,35 @@ def compile_config(config: Config, mesh=None, dae=None) -> Compiled:
     tr = config.transcription
     sc, controls = scheme(tr.method, tr.degree), resolve_controls(dae, tr.controls)
     check_config(config, dae, sc, controls, tr.intervals if mesh is None else len(mesh) - 1)
-    nlp = transcribe(dae, sc, tr.intervals, controls, mesh=mesh)
+    try:
+        nlp = transcribe(dae, sc, tr.intervals, controls, mesh=mesh)
+    except (MemoryError, RuntimeError) as exc:   # past OCP_MAX_MEMORY_GB, CasADi's bad_alloc
+        if not isinstance(exc, MemoryError) and "bad_alloc" not in str(exc):
+            raise
+        raise OcpError("out of memory while building the NLP", file=config.file,
+                       key="transcription.intervals",
+                       hint="use fewer intervals (the size check was raised or lifted by "
+                       "OCP_MAX_MEMORY_GB)") from None
+    check_guess(nlp, config.problem)
     return Compiled(config, model, nlp, time.perf_counter() - start)
+
+
+def check_guess(nlp: NLP, spec) -> None:
+    """The initial guess is finite everywhere (a guess like exp(1000 t) overflows): else an
+    input error naming the first variable's guess key."""
+    bad = ~np.isfinite(nlp.w0)
+    if not bad.any():
+        return
+    m = nlp.dae.model
+    for kind, names, keys in (("states", m.state_names, ("x", "X_int")),
+                              ("controls", m.control_names, ("u", "U_int"))):
+        for i, name in enumerate(names):
+            if any(nlp.w_index[k].size and bad[nlp.w_index[k][i]].any() for k in keys):
+                var = {v.name: v for v in (*spec.states, *spec.controls)}.get(name)
+                where = var.guess.start.where if var is not None and var.guess else None
+                raise OcpError(f"the guess of {kind[:-1]} '{name}' is not finite at some "
+                               "nodes", file=where.file if where else spec.file,
+                               line=where.line if where else None,
+                               key=where.key if where else f"{kind}.{name}.guess")
+    raise OcpError("the initial guess is not finite (the final time's guess?)", file=spec.file,
+                   key="time.guess")

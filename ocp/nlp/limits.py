@@ -102,7 +102,7 @@ def estimate(dae, sc, intervals: int, controls: str) -> Estimate:
     """The size and memory of the NLP ``transcribe`` would build (floats: no overflow for
     absurd N)."""
     nz, nG, n_in, fixed_w, fixed_g = _block(dae, sc, controls)
-    N = float(intervals)
+    N = float(intervals) if intervals < 1e300 else math.inf   # 10^400 intervals: inf
     nnz_j, nnz_h = float(nG * n_in), n_in * (n_in + 1) / 2.0
     rows = nz + nG
     per = BYTES_PER_NONZERO * (nnz_j + nnz_h + rows * rows) + BYTES_PER_ROW * rows
@@ -130,6 +130,11 @@ def memory_limit() -> tuple[float, str]:
     return phys / 2, "half this machine's memory"
 
 
+def memory_limit_bytes() -> float:
+    """The memory limit in bytes (see :func:`memory_limit`)."""
+    return memory_limit()[0]
+
+
 def check(dae, sc, intervals: int, controls: str, file: str, key: str,
           position=lambda: (None, None)) -> Estimate:
     """Refuse ``intervals`` when the estimated memory exceeds the limit: an OcpError naming
@@ -139,9 +144,10 @@ def check(dae, sc, intervals: int, controls: str, file: str, key: str,
     limit, origin = memory_limit()
     if est.memory_bytes <= limit:
         return est
-    fits = max(0, int((limit - (est.memory_bytes - intervals * est.per_interval_bytes))
-                      // est.per_interval_bytes))
-    n = f"{intervals:,}" if intervals < 1e12 else f"{float(intervals):.3g}"
+    fixed = estimate(dae, sc, 0, controls).memory_bytes
+    fits = max(0, int((limit - fixed) // est.per_interval_bytes)) if math.isfinite(limit) else 0
+    n = f"{intervals:,}" if intervals < 1e12 else (
+        f"{float(intervals):.3g}" if intervals < 1e300 else f"about 10^{len(str(intervals)) - 1}")
     line, column = position()
     raise OcpError(
         f"{n} intervals need an estimated {_gb(est.memory_bytes)} of memory "

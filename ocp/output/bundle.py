@@ -31,6 +31,7 @@ from ..errors import OcpError
 
 MAX_SUMMARY_BYTES = 64 * 2**20
 MAX_ARRAY_BYTES = 4 * 2**30
+MAX_COMPRESSION = 20     # np.savez stores arrays uncompressed; a denser member is a bomb
 RESULT_FILES = ("summary.json", "solution.npz")
 _RENAME_EXCHANGE = 2
 
@@ -45,21 +46,45 @@ def new_run_id() -> str:
     return uuid.uuid4().hex
 
 
+OURS = frozenset(("summary.json", "solution.npz", "plots", "report.html", "refined",
+                  "ipopt.log", "compare"))
+"""The entries ocp writes in a results directory; a directory with anything else is not ours."""
+
+
+def _foreign_entries(d: Path) -> list[str]:
+    """Why directory ``d`` may not be replaced: entries ocp does not write there, or a
+    summary.json that is not an ocp summary (empty list: an empty or ocp results directory)."""
+    names = sorted(e.name for e in os.scandir(d))
+    if not names:
+        return []
+    foreign = [n for n in names if n not in OURS]
+    if not foreign:
+        try:
+            summary = read_summary(d)
+        except OcpError:
+            return ["summary.json (not an ocp summary)"]
+        if not isinstance(summary.get("run_id"), str):
+            return ["summary.json (not written by this version of ocp: no run_id)"]
+    return foreign
+
+
 def check_output(out: str | Path) -> Path:
     """``out`` as an absolute path where a results directory can be committed, or an
-    OcpError: a file there, a directory that is not a results directory (and not empty), or a
-    parent that cannot be created or written. Called before anything is built or solved."""
+    OcpError: a file there, a directory holding anything ocp does not write there (it would
+    be replaced), or a parent that cannot be created or written. Called before anything is
+    built or solved, and again just before the commit."""
     out = Path(os.path.abspath(out))
     if out.is_symlink() and out.resolve().is_dir():   # a link the user made: follow it once
         out = out.resolve()
     if out.exists() or out.is_symlink():
         if not out.is_dir() or out.is_symlink():
             raise OcpError("--out names something that is not a directory", file=str(out))
-        entries = [e.name for e in os.scandir(out)]
-        if entries and "summary.json" not in entries:
-            raise OcpError("--out is a directory that is not an ocp results directory "
-                           "(no summary.json); refusing to replace it", file=str(out),
-                           hint="choose an empty or new directory")
+        foreign = _foreign_entries(out)
+        if foreign:
+            shown = ", ".join(foreign[:4]) + (", ..." if len(foreign) > 4 else "")
+            raise OcpError(f"--out is not an ocp results directory (it holds {shown}); "
+                           "refusing to replace it", file=str(out),
+                           hint="choose a new or empty directory, or remove those files")
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
@@ -86,14 +111,11 @@ class Bundle:
         self.committed = False
 
     def commit(self) -> Path:
-        """Give the staged files the umask's permissions and swap them into place."""
-        mask = _umask()
-        for d, dirs, files in os.walk(self.path):
-            os.chmod(d, 0o777 & ~mask)
-            for f in files:
-                p = os.path.join(d, f)
-                if not os.path.islink(p):
-                    os.chmod(p, 0o666 & ~mask)
+        """Give the staged files the umask's permissions and swap them into place (the
+        target is checked again first: a file the user put there during the solve stops the
+        commit, and the run is rescued elsewhere)."""
+        check_output(self.target)
+        chmod_umask(self.path)
         replace_dir(self.path, self.target)
         self.committed = True
         return self.target
@@ -110,17 +132,39 @@ class Bundle:
         return False
 
 
+def chmod_umask(top: Path) -> None:
+    """Directories 0777 and files 0666 less the umask, under and including ``top`` (staged
+    files are created private; symlinks are left alone)."""
+    mask = _umask()
+    for d, _, files in os.walk(top):
+        os.chmod(d, 0o777 & ~mask)
+        for f in files:
+            p = os.path.join(d, f)
+            if not os.path.islink(p):
+                os.chmod(p, 0o666 & ~mask)
+
+
+def _remove(path: Path) -> None:
+    """Remove what is at ``path``: a symlink itself (never its target), else the tree."""
+    if os.path.islink(path) or not os.path.isdir(path):
+        os.unlink(path)
+    else:
+        shutil.rmtree(path, ignore_errors=True)
+
+
 def replace_dir(src: Path, dst: Path) -> None:
-    """Put directory ``src`` at ``dst`` (an existing directory there is swapped out in one
-    step where the system can, then removed)."""
+    """Put directory ``src`` at ``dst``: an existing entry there is swapped out in one step
+    where the system can (renameat2 RENAME_EXCHANGE), then removed (a symlink by unlinking
+    it, never through it)."""
     if os.path.lexists(dst):
         if _exchange(src, dst):
-            shutil.rmtree(src, ignore_errors=True)      # src now holds the old directory
+            _remove(src)      # src now names what was at dst
             return
         old = Path(tempfile.mkdtemp(dir=dst.parent, prefix=f".{dst.name}.old-"))
         os.rename(dst, old / "d")
         os.rename(src, dst)
-        shutil.rmtree(old, ignore_errors=True)
+        _remove(old / "d")
+        os.rmdir(old)
         return
     os.rename(src, dst)
 
@@ -173,17 +217,26 @@ def read_summary(results: str | Path) -> dict:
     path = Path(results) / "summary.json"
     try:
         summary = json.loads(_read_capped(path, MAX_SUMMARY_BYTES))
-    except (ValueError, UnicodeDecodeError) as exc:
+    except (ValueError, UnicodeDecodeError, RecursionError) as exc:
         raise OcpError(f"corrupt summary.json ({str(exc)[:80]})", file=str(path)) from None
     if not isinstance(summary, dict) or not isinstance(summary.get("problem"), str):
         raise OcpError("not an ocp summary.json (no problem name)", file=str(path))
     return summary
 
 
-def read_arrays(path: str | Path, max_bytes: int = MAX_ARRAY_BYTES) -> dict:
+def array_budget() -> int:
+    """Bytes of arrays a results file may declare: 4 GB, or a quarter of the memory limit
+    (ocp.nlp.limits) on a smaller machine."""
+    from ..nlp.limits import memory_limit_bytes
+    return int(min(MAX_ARRAY_BYTES, memory_limit_bytes() / 4))
+
+
+def read_arrays(path: str | Path, max_bytes: int | None = None) -> dict:
     """The arrays of an .npz file: every member's npy header is read first and the declared
-    sizes checked (no pickled objects, at most ``max_bytes`` in all), then the data."""
+    sizes checked (numbers or one string only, no pickled objects, at most ``max_bytes`` in
+    all, no member compressed more than MAX_COMPRESSION-fold), then the data."""
     path = Path(path)
+    max_bytes = array_budget() if max_bytes is None else max_bytes
     try:
         st = os.stat(path)
     except OSError as exc:
@@ -204,6 +257,14 @@ def read_arrays(path: str | Path, max_bytes: int = MAX_ARRAY_BYTES) -> dict:
                     shape, _, dtype = read_header(fh)
                     if dtype.hasobject:
                         raise OcpError("arrays of Python objects are not read", file=str(path))
+                    if dtype.kind not in "fiub" and info.filename != "run_id.npy":
+                        raise OcpError(f"array '{info.filename[:-4][:60]}' is not numeric",
+                                       file=str(path))
+                    if info.compress_type != zipfile.ZIP_STORED and \
+                            info.file_size > MAX_COMPRESSION * max(info.compress_size, 1):
+                        raise OcpError(f"member '{info.filename[:60]}' is compressed "
+                                       f"{info.file_size // max(info.compress_size, 1)}-fold "
+                                       "(a zip bomb?)", file=str(path))
                     size = int(np.prod(shape, dtype=object)) * dtype.itemsize
                     total += size
                     if total > max_bytes:
@@ -229,10 +290,43 @@ def read_results(results: str | Path) -> tuple[dict, dict]:
     summary = read_summary(results)
     arrays = read_arrays(results / "solution.npz")
     npz_id = str(arrays.pop("run_id")) if "run_id" in arrays else None
-    if npz_id != summary.get("run_id"):
+    if not isinstance(summary.get("run_id"), str) or npz_id is None:
+        raise OcpError("not written by this version of ocp (no run_id): solve again",
+                       file=str(results))
+    if npz_id != summary["run_id"]:
         raise OcpError("summary.json and solution.npz come from different runs "
                        f"(run ids {summary.get('run_id')} and {npz_id})", file=str(results))
-    for key in ("t",):
-        if key not in arrays or arrays[key].ndim != 1:
-            raise OcpError(f"solution.npz has no valid '{key}' array", file=str(results))
+    if "t" not in arrays or arrays["t"].ndim != 1:
+        raise OcpError("solution.npz has no valid 't' array", file=str(results))
+    _check_summary(summary, arrays, str(results))
     return summary, arrays
+
+
+def _check_summary(s: dict, arrays: dict, where: str) -> None:
+    """The parts of summary.json and solution.npz that readers index, checked for shape and
+    type (a hand-edited or foreign file is an input error, not a KeyError in a plot)."""
+    def bad(what):
+        raise OcpError(f"inconsistent results: {what}", file=where)
+    v = s.get("variables")
+    if not isinstance(v, dict) or not isinstance(v.get("states"), list) or \
+            not isinstance(v.get("controls"), list):
+        bad("summary.json has no variables.states / variables.controls lists")
+    K = arrays["t"].size
+    for item in v["states"] + v["controls"]:
+        if not isinstance(item, dict) or not isinstance(item.get("name"), str):
+            bad("a variable without a name")
+        a = arrays.get(item["name"])
+        if a is None or a.shape != (K,):
+            bad(f"solution.npz has no array '{item['name'][:40]}' of {K} values")
+        bounds = item.get("bounds", [None, None])
+        if not isinstance(bounds, list) or len(bounds) != 2 or not all(
+                b is None or isinstance(b, (int, float)) for b in bounds):
+            bad(f"bounds of '{item['name'][:40]}'")
+    if not isinstance(s.get("transcription"), dict) or not isinstance(
+            s["transcription"].get("controls"), str):
+        bad("summary.json has no transcription record")
+    arcs = s.get("arcs", {})
+    if not isinstance(arcs, dict) or not all(
+            isinstance(a, dict) and isinstance(a.get("arcs"), list)
+            and isinstance(a.get("switching_times"), list) for a in arcs.values()):
+        bad("summary.json's arcs")

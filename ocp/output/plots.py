@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import OcpError
 from .animate import strip_figure, write_gif
 
 ARC_COLOURS = {"lower": "#4c72b0", "upper": "#dd8452", "singular": "#55a868",
@@ -225,7 +226,7 @@ def plot_results(results: str | Path, what=None, fmt: str = "png") -> list[Path]
 
     import matplotlib.pyplot as plt
 
-    from .bundle import replace_dir
+    from .bundle import chmod_umask, replace_dir
     from .html_report import write_report
     results = Path(results)
     figures = make_figures(results, what)
@@ -241,6 +242,7 @@ def plot_results(results: str | Path, what=None, fmt: str = "png") -> list[Path]
             if any(k.startswith("body/") for k in sol):
                 write_gif(summary, sol, staging / "mechanism.gif")
                 names.append("mechanism.gif")
+        chmod_umask(staging)
         replace_dir(staging, results / "plots")
     finally:
         import shutil
@@ -261,6 +263,9 @@ def compare_results(dirs, fmt: str = "png", out=None) -> list[Path]:
     runs = [(Path(d), *_load(Path(d))) for d in dirs]
     base = runs[0][1]
     out_dir = Path(out) if out else runs[0][0] / "compare"
+    if out_dir.is_symlink() or (out_dir.exists() and not out_dir.is_dir()):
+        raise OcpError("the overlays' directory is a symlink or not a directory",
+                       file=str(out_dir), hint="give --out a real directory")
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = []
     for kind in ("states", "controls"):

@@ -84,12 +84,11 @@ def warm_start(nlp, results_dir: str | Path) -> WarmStart:
     u = np.array([data[n] for n in m.control_names]).reshape(m.nu, K)
     if not (np.isfinite(t).all() and np.isfinite(x).all() and np.isfinite(u).all()):
         raise OcpError("--warm-start: the solution has non-finite values", file=where)
-    w_old, lam_g = data.get("nlp/w"), data.get("nlp/lam_g")
-    if w_old is not None and lam_g is not None and w_old.shape == nlp.w0.shape and \
-            lam_g.shape == nlp.lbg.shape and data.get("nlp/lam_x", w_old).shape == w_old.shape \
-            and all(np.isfinite(a).all() for a in (w_old, lam_g, data["nlp/lam_x"])):
-        return WarmStart(np.clip(w_old, nlp.lbx, nlp.ubx), lam_g, data["nlp/lam_x"],
-                         "same mesh")
+    w_old, lam_g, lam_x = (data.get(f"nlp/{k}") for k in ("w", "lam_g", "lam_x"))
+    if w_old is not None and lam_g is not None and lam_x is not None and \
+            w_old.shape == nlp.w0.shape == lam_x.shape and lam_g.shape == nlp.lbg.shape \
+            and all(np.isfinite(a).all() for a in (w_old, lam_g, lam_x)):
+        return WarmStart(np.clip(w_old, nlp.lbx, nlp.ubx), lam_g, lam_x, "same mesh")
     w0 = nlp.w0.copy()
     if nlp.w_index["tf"].size:   # a free final time starts from the previous one
         w0[nlp.w_index["tf"]] = t[-1]
