@@ -87,7 +87,7 @@ def _plot(args) -> int:
         paths = (compare_results(args.results, args.format, args.out)
                  if len(args.results) > 1 else
                  plot_results(Path(args.results[0]), args.what, args.format))
-    except (KeyError, TypeError, ValueError, IndexError) as exc:
+    except (KeyError, TypeError, ValueError, IndexError, AttributeError) as exc:
         if isinstance(exc, OcpError):
             raise
         raise OcpError(f"inconsistent results, cannot draw them ({type(exc).__name__}: "
@@ -127,6 +127,9 @@ def _inspect(args) -> int:
     except KeyError as exc:
         raise OcpError(f"{args.solution}/solution.npz has no array {exc} of this problem",
                        file=args.problem) from None
+    except (ValueError, TypeError, IndexError, NotImplementedError) as exc:
+        raise OcpError(f"the solution does not fit this problem ({str(exc)[:80]})",
+                       file=args.solution) from None
     if args.json:
         print(json.dumps(report, indent=2))
         return EXIT_OK
@@ -185,7 +188,7 @@ def _solve(args) -> int:
             write_result(result, bundle.path, bundle.run_id, extra, errors)
             figures = _figures(bundle) if args.plot else []
             out = bundle.commit()
-        except OSError as exc:   # a full disk, a directory removed under us
+        except (OSError, OcpError) as exc:   # a full disk; a file the user put in --out
             return _rescue(result, exc, bundle)
     print(summary_table(result))
     if "structure_refinement" in extra:
@@ -230,7 +233,7 @@ def _figures(bundle) -> list:
         return []
 
 
-def _rescue(result, exc: OSError, bundle) -> int:
+def _rescue(result, exc: Exception, bundle) -> int:
     """The results could not be written where asked: write them to a new directory under the
     system's temporary directory instead and say where (exit 2)."""
     import tempfile
@@ -243,8 +246,9 @@ def _rescue(result, exc: OSError, bundle) -> int:
         saved = f"saved them to {where} instead"
     except (OSError, ValueError) as exc2:
         saved = f"and not to {where} either ({exc2})"
-    print(f"ocp: error: cannot write the results to {bundle.target} ({exc.strerror or exc}); "
-          f"{saved}", file=sys.stderr)
+    why = getattr(exc, "strerror", None) or str(exc)
+    print(f"ocp: error: cannot write the results to {bundle.target} ({why}); {saved}",
+          file=sys.stderr)
     return EXIT_INPUT
 
 
@@ -255,8 +259,10 @@ def main(argv=None) -> int:
         return EXIT_INPUT
     from .errors import OcpError
     try:
-        return {"solve": _solve, "inspect": _inspect, "plot": _plot,
-                "schema": _schema}[args.command](args)
+        from .signals import raising
+        with raising():   # a signal unwinds (staged files removed) and exits 130/143
+            return {"solve": _solve, "inspect": _inspect, "plot": _plot,
+                    "schema": _schema}[args.command](args)
     except OcpError as exc:
         print(f"ocp: error: {exc}", file=sys.stderr)
         return EXIT_INPUT

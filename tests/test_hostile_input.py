@@ -70,3 +70,32 @@ def test_pmp_checks_of_a_far_from_optimal_iterate(root):
     assert r.status == "iteration_limit" and r.analysis_errors == ()
     h = r.pmp.checks["hamiltonian_constant"]
     assert np.isnan(h["value"]) and h["pass"] is False
+
+
+@pytest.mark.parametrize("key", ["expect.cost", "expect.rtol", "solver.ipopt.tol",
+                                 "constraints.alpha", "solver.ipopt.max_iter"])
+def test_four_thousand_digit_numbers(tmp_path, key):
+    """A 4000-digit integer (under Python's 4300-digit parsing limit, far over a float) is a
+    located input error wherever a number is read, with the number elided in the message."""
+    p = _run(tmp_path, GOOD, "--set", f"{key}=" + "9" * 4000,
+             config="problem: p.yaml\nexpect: {cost: 1}\n")
+    assert p.returncode == 2 and "Traceback" not in p.stderr, p.stderr
+    assert "9" * 100 not in p.stderr and "4000 digits" in p.stderr
+
+
+def test_mapping_tags_are_refused(tmp_path):
+    """A tag on a mapping or a list (!!set, !!python/object:os.system {...}, !!omap) is a
+    located input error, like a tag on a scalar, never data built under another type."""
+    for tag in ("!!set", "!!python/object:os.system", "!!omap"):
+        p = _run(tmp_path, GOOD.replace("dynamics:\n  x: u\n", f"dynamics: {tag} {{x: u}}\n"))
+        assert p.returncode == 2 and "plain" in p.stderr, (tag, p.stderr)
+
+
+def test_outputs_with_any_unicode_name(tmp_path):
+    """An output named Ω (a valid identifier CasADi refuses as a Function name) is reported
+    like any other, not dropped with an analysis error."""
+    import json
+    p = _run(tmp_path, GOOD + 'outputs: {"Ω": "x + u"}\n')
+    assert p.returncode == 0, p.stderr
+    s = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert s["analysis_errors"] == [] and "Ω" in s["outputs"]

@@ -70,7 +70,7 @@ def test_summary_and_solution_carry_one_run_id(two_runs):
     """summary.json and solution.npz of a run name the same run id, another run's differ."""
     sa, za = read_results(two_runs / "a")
     sb, _ = read_results(two_runs / "b")
-    assert sa["run_id"] == str(np.load(two_runs / "a/solution.npz")["run_id"])
+    assert sa["run_id"] == str(np.load(two_runs / "a/solution.npz")["bundle/run_id"])
     assert sa["run_id"] != sb["run_id"] and len(sa["run_id"]) == 32
 
 
@@ -203,7 +203,7 @@ def _declaring_4gb(path, run_id):
         z.writestr("t.npy", buf.getvalue() + b"\0" * 16)
         buf = io.BytesIO()
         np.lib.format.write_array(buf, np.array(run_id))
-        z.writestr("run_id.npy", buf.getvalue())
+        z.writestr("bundle/run_id.npy", buf.getvalue())
 
 
 @pytest.mark.parametrize("damage", ["truncated npz", "garbage summary", "4 GB declared",
@@ -223,9 +223,9 @@ def test_corrupt_results_are_input_errors(two_runs, tmp_path, root, damage):
         _declaring_4gb(d / "solution.npz", run_id)
     elif damage == "pickled object":
         np.savez(d / "solution.npz", t=np.array([object()], dtype=object),
-                 run_id=np.array(run_id))
+                 **{"bundle/run_id": np.array(run_id)})
     else:
-        np.savez(d / "solution.npz", x=np.zeros(3), run_id=np.array(run_id))
+        np.savez(d / "solution.npz", x=np.zeros(3), **{"bundle/run_id": np.array(run_id)})
     for args in (("plot", str(d)),
                  ("solve", str(root / "configs/hager.yaml"), "--out", str(tmp_path / "o"),
                   *HAGER, "--warm-start", str(d)),
@@ -278,7 +278,7 @@ def test_out_with_files_ocp_did_not_write_is_refused(two_runs, tmp_path, root, p
 
 
 def test_a_file_written_into_out_during_the_solve_stops_the_commit(tmp_path, root,
-                                                                  monkeypatch):
+                                                                  monkeypatch, capsys):
     """The target is checked again just before the commit: a file the user writes there while
     ocp solves is kept, the run goes to a rescue directory, exit 2."""
     import ocp.output.report as report_module
@@ -293,6 +293,8 @@ def test_a_file_written_into_out_during_the_solve_stops_the_commit(tmp_path, roo
     code = cli.main(["solve", str(root / "configs/hager.yaml"), "--out", str(out), *HAGER])
     assert code == 2 and (out / "notes.txt").read_text() == "mine"
     assert sorted(x.name for x in out.iterdir()) == ["notes.txt"]
+    rescued = capsys.readouterr().err.split("saved them to ")[1].split(" instead")[0]
+    read_results(rescued)   # the finished run is whole, elsewhere
 
 
 def test_overlays_never_follow_a_planted_compare_symlink(two_runs, tmp_path):
@@ -348,7 +350,7 @@ def test_crafted_results_are_input_errors(two_runs, tmp_path, root, damage):
     d = _copy(two_runs / "a", tmp_path / "d")
     if damage == "no run ids":
         _rewrite(d, lambda s: {k: v for k, v in s.items() if k != "run_id"},
-                 lambda z: {k: v for k, v in z.items() if k != "run_id"})
+                 lambda z: {k: v for k, v in z.items() if k != "bundle/run_id"})
     elif damage == "compressed bomb":
         z = dict(np.load(d / "solution.npz"))
         z["pad"] = np.zeros(2_000_000)
@@ -410,3 +412,61 @@ def test_absurd_integers_are_refused_cleanly(root):
     p = _ocp("solve", str(root / "configs/hager.yaml"), "--quiet", "--out", "/tmp/never",
              "--set", "transcription.intervals=1" + "0" * 400, timeout=60)
     assert p.returncode == 2 and "10^400" in p.stderr and "Traceback" not in p.stderr
+
+
+# the second attacker's review ------------------------------------------------------------
+@pytest.mark.parametrize("where", ["plots/my_notes.txt", "refined/thesis.tex",
+                                   "compare/data.csv"])
+def test_user_files_inside_ocps_subdirectories_are_kept(two_runs, tmp_path, root, where):
+    """A user's file inside plots/, refined/ or compare/ of a results directory makes it
+    foreign: --out refuses to replace it (exit 2) and `ocp plot` refuses to replace plots/."""
+    d = _copy(two_runs / "a", tmp_path / "d")
+    (d / where).parent.mkdir(exist_ok=True)
+    (d / where).write_text("precious")
+    p = _ocp("solve", str(root / "configs/hager.yaml"), "--out", str(d), *HAGER)
+    assert p.returncode == 2 and where in p.stderr, p.stderr
+    assert (d / where).read_text() == "precious"
+
+
+def test_a_killed_drawings_staging_does_not_block_the_next_solve(two_runs, tmp_path, root):
+    """A .plots.tmp-* left by an `ocp plot` killed with SIGKILL is ocp's own: the next solve
+    into that directory replaces it."""
+    d = _copy(two_runs / "a", tmp_path / "d")
+    (d / ".plots.tmp-abcd1234").mkdir()
+    (d / ".plots.tmp-abcd1234" / "convergence.png").write_bytes(b"")
+    p = _ocp("solve", str(root / "configs/hager.yaml"), "--out", str(d), *HAGER)
+    assert p.returncode == 0, p.stderr
+    assert not (d / ".plots.tmp-abcd1234").exists()
+
+
+@pytest.mark.parametrize("name", ["file", "allow_pickle", "run_id"])
+def test_variables_named_like_savez_arguments(tmp_path, name):
+    """States named file, allow_pickle or run_id (np.savez's keyword arguments, the old run-id
+    key) are written and read back like any other: exit 0, the array in solution.npz."""
+    (tmp_path / "p.yaml").write_text(textwrap.dedent(f"""\
+        name: toy
+        states:
+          {name}: {{initial: 0, final: 1}}
+        controls:
+          u: {{}}
+        dynamics: {{{name}: u}}
+        time: {{final: 1}}
+        objective: {{running: "u^2"}}
+        """))
+    (tmp_path / "c.yaml").write_text("problem: p.yaml\ntranscription: {intervals: 8}\n")
+    p = _ocp("solve", str(tmp_path / "c.yaml"), "--out", str(tmp_path / "o"), "--quiet",
+             "--plot")
+    assert p.returncode == 0, p.stderr
+    s, a = read_results(tmp_path / "o")
+    assert a[name].shape == a["t"].shape and abs(a[name][-1] - 1.0) < 1e-9
+
+
+@pytest.mark.parametrize("damage", ["timing a list", "pmp a list"])
+def test_summary_sections_of_the_wrong_type(two_runs, tmp_path, damage):
+    """summary.json sections of the wrong type (timing: [], pmp: [1]) are an input error of
+    `ocp plot` (exit 2), not an AttributeError."""
+    d = _copy(two_runs / "a", tmp_path / "d")
+    key = damage.split()[0]
+    _rewrite(d, lambda s: {**s, key: [1] if key == "pmp" else []})
+    p = _ocp("plot", str(d))
+    assert p.returncode == 2 and "Traceback" not in p.stderr, p.stderr

@@ -33,7 +33,8 @@ def test_optimum_reintegrates(path, solve_config):
     r = solve_config(path.stem)
     tol = {"trapezoidal": 1e-2, "hermite-simpson": 1e-3, "radau": 1e-4}
     tol = tol[r.compiled.config.transcription.method]
-    if r.compiled.nlp.w_index["slack"].size:
+    nlp = r.compiled.nlp
+    if any(v.w_index["slack"].size for v in (nlp.phases or (nlp,))):
         tol *= 10
     err = r.checks.max_reintegration_error
     assert err is not None and err < tol

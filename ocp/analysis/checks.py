@@ -161,7 +161,7 @@ def evaluate_outputs(nlp: NLP, tr: Trajectory) -> dict:
     m = nlp.dae.model
     out = {}
     for name, e in m.outputs:
-        fn = ca.Function(name, [m.x, m.u, m.t, m.tf], [e])
+        fn = ca.Function("output", [m.x, m.u, m.t, m.tf], [e])   # any name: Ω, 𝐩ower
         out[name] = _eval(fn, tr.x, tr.u, tr.t.reshape(1, -1), tr.tf).ravel()
     return out
 

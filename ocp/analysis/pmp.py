@@ -133,6 +133,9 @@ def pmp_checks(nlp: NLP, ham: Hamiltonian, tr, cs: Costates, w, lam_g, lam_x) ->
     if ham.autonomous:   # no node satisfies the minimum condition (far from optimal): nan
         spread = np.ptp(H[keep]) / scale if keep.any() else float("nan")
         out["hamiltonian_constant"] = _check(spread, 1e-2)
+    # a phase of a multi-phase problem: the linkages' and the global terminal's terms
+    link = nlp.functions.get("linkage_gradient")
+    dlink = np.array(link(w, lam_g)).ravel() if link is not None else np.zeros(w.size)
     if m.free_tf:
         dphi = ca.Function("dphi", [m.xf, m.tf], [ca.jacobian(m.sense * m.terminal, m.tf)])
         bc = nlp.functions["bc"]
@@ -141,7 +144,7 @@ def pmp_checks(nlp: NLP, ham: Hamiltonian, tr, cs: Costates, w, lam_g, lam_x) ->
         nu_bc = lam_g[nlp.g_index["bc"]]
         dPhi = float(dphi(tr.x[:, -1], tr.tf)) + float(
             np.dot(np.array(dbc(tr.x[:, 0], tr.x[:, -1], tr.tf)).ravel(), nu_bc)) \
-            + float(lam_x[nlp.w_index["tf"][0]])
+            + float(lam_x[nlp.w_index["tf"][0]]) + float(dlink[nlp.w_index["tf"][0]])
         out["hamiltonian_free_final_time"] = _check(
             np.abs(H[keep] + dPhi).max() / scale if keep.any() else float("nan"), 1e-2)
     for key in ("hamiltonian_constant", "hamiltonian_free_final_time"):
@@ -159,13 +162,14 @@ def pmp_checks(nlp: NLP, ham: Hamiltonian, tr, cs: Costates, w, lam_g, lam_x) ->
     per = np.abs(res).max(axis=0) / lam_scale
     out["costate_equation"] = _check(np.quantile(per, 0.9), 1e-2)
     out["costate_equation"]["max"] = float(per.max())
-    # transversality: lam(tf) = s dphi/dx + (bound and boundary-condition multipliers)
+    # transversality: lam(tf) = s dphi/dx + (bound, boundary-condition and, between phases,
+    # linkage multipliers: the costate's jump into the next phase)
     phix = ca.Function("phix", [m.xf, m.tf], [ca.gradient(m.sense * m.terminal, m.xf)])
     bc = nlp.functions["bc"]
     jbc = ca.Function("jbc", [m.x0, m.xf, m.tf], [ca.jacobian(bc(m.x0, m.xf, m.tf), m.xf)])
     rhs = (np.array(phix(tr.x[:, -1], tr.tf)).ravel()
            + np.array(jbc(tr.x[:, 0], tr.x[:, -1], tr.tf)).T @ lam_g[nlp.g_index["bc"]]
-           + lam_x[nlp.w_index["x"][:, -1]])
+           + lam_x[nlp.w_index["x"][:, -1]] + dlink[nlp.w_index["x"][:, -1]])
     tv = np.abs(cs.lam[:, -1] - rhs).max() / max(1.0, np.abs(cs.lam).max())
     out["transversality"] = _check(tv, 1e-6)
     # state bounds that absorb multipliers

@@ -11,7 +11,8 @@ from ..transcription.collocation import METHODS
 from ..dae.index1 import CONSTRAINT_METHODS, ConstraintOptions
 from ..errors import OcpError, did_you_mean
 from .options import read_ipopt
-from .spec import ProblemSpec, load_problem
+from .phases import MultiPhaseSpec, load_problem_any
+from .spec import ProblemSpec
 from .yamlio import Tree, View, load_file, load_scalar, nfkc
 
 CONFIG_KEYS = ("problem", "description", "transcription", "constraints", "solver", "output",
@@ -57,7 +58,7 @@ class Expect:
 class Config:
     """A validated solve config with its problem spec loaded."""
     file: str
-    problem: ProblemSpec
+    problem: ProblemSpec | MultiPhaseSpec
     transcription: Transcription
     constraints: ConstraintOptions
     ipopt: dict
@@ -145,7 +146,7 @@ def parse_config(root: View, overrides=()) -> Config:
         raise root["problem"].error(f"problem file '{problem_path}' does not exist")
     if not problem_path.is_file():   # /dev/zero, a FIFO, a directory: never opened
         raise root["problem"].error(f"problem file '{problem_path}' is not a regular file")
-    problem = load_problem(problem_path)
+    problem = load_problem_any(problem_path)
 
     tr = Transcription()
     if root.has("transcription"):

@@ -29,7 +29,7 @@ def parse_problem(root: View, phase: bool = False) -> ProblemSpec:
         raise root["phases"].error("this is a multi-phase problem",
                                    "load it with ocp.frontend.phases.load_problem_any")
     root.mapping(PROBLEM_KEYS, required=("name",) if phase else ("name", "objective"))
-    name = problem_name(root["name"])
+    name = root["name"].text() if phase else problem_name(root["name"])   # <problem>.<phase>
     source = root["source"].text() if root.get("source") is not None else ""
     if root.get("description") is not None:
         root["description"].text()

@@ -77,6 +77,12 @@ def _build(node, file: str, path: tuple, marks: dict, budget: list, depth: int,
         raise OcpError("document too large or too deeply nested (alias expansion?)", file=file,
                        line=node.start_mark.line + 1, key=_dotted(path) or None)
     marks[path] = (node.start_mark.line + 1, node.start_mark.column + 1)
+    if isinstance(node, (yaml.MappingNode, yaml.SequenceNode)) and node.tag not in (
+            "tag:yaml.org,2002:map", "tag:yaml.org,2002:seq"):
+        kind = node.tag.rsplit(":", 1)[-1] if node.tag.startswith("tag:yaml.org") else node.tag
+        raise OcpError(f"mappings and lists are plain, not {kind[:40]}", file=file,
+                       line=node.start_mark.line + 1, column=node.start_mark.column + 1,
+                       key=_dotted(path) or None)
     if isinstance(node, yaml.MappingNode):
         out: dict = {}
         written: dict = {}   # normalised key -> key as written
@@ -294,9 +300,12 @@ class View:
         v = self.value
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             raise self.error(f"expected a number, got {_kind(v)}")
-        x = float(v)
+        try:
+            x = float(v)
+        except OverflowError:   # an integer of thousands of digits
+            x = float("inf") if v > 0 else float("-inf")
         if x != x or (finite and x in (float("inf"), float("-inf"))):
-            raise self.error(f"expected a finite number, got {x}")
+            raise self.error(f"expected a finite number, got {_short_number(v)}")
         above = 0.0 if positive and above is None else above
         for bad, say in ((minimum is not None and x < minimum, f"at least {minimum}"),
                          (maximum is not None and x > maximum, f"at most {maximum}"),
@@ -304,7 +313,7 @@ class View:
                           "positive" if above == 0 else f"greater than {above}"),
                          (below is not None and not x < below, f"less than {below}")):
             if bad:
-                raise self.error(f"must be {say}, got {v}")
+                raise self.error(f"must be {say}, got {_short_number(v)}")
         return x
 
     def text(self, choices=None) -> str:
@@ -320,9 +329,9 @@ class View:
         if isinstance(v, bool) or not isinstance(v, int):
             raise self.error(f"expected an integer, got {_kind(v)}")
         if minimum is not None and v < minimum:
-            raise self.error(f"must be at least {minimum}, got {v}")
+            raise self.error(f"must be at least {minimum}, got {_short_number(v)}")
         if maximum is not None and v > maximum:
-            raise self.error(f"must be at most {maximum}, got {v}")
+            raise self.error(f"must be at most {maximum}, got {_short_number(v)}")
         return v
 
     def boolean(self) -> bool:
@@ -332,13 +341,22 @@ class View:
         return v
 
 
+def _short_number(v) -> str:
+    """A number as text, a very long integer elided ('1234...5678 (4000 digits)')."""
+    text = str(v) if not isinstance(v, int) or abs(v) < 10**30 else None
+    if text is None:
+        digits = str(abs(v))
+        text = f"{'-' if v < 0 else ''}{digits[:6]}...{digits[-4:]} ({len(digits)} digits)"
+    return text
+
+
 def _kind(v) -> str:
     if v is None:
         return "nothing (null)"
     if isinstance(v, bool):
         return f"a boolean ({v})"
     if isinstance(v, (int, float)):
-        return f"a number ({v})"
+        return f"a number ({_short_number(v)})"
     if isinstance(v, str):
         return f"a string ('{v[:40]}')"
     if isinstance(v, list):

@@ -22,6 +22,8 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
+from ..transcription.layout import Intervals
+
 
 @dataclass(frozen=True)
 class IntervalDerivatives:
@@ -57,41 +59,55 @@ def _blockdiag(block_out: ca.MX, sp: ca.Sparsity, N: int) -> ca.MX:
     return ca.MX(ca.diagcat(*[sp] * N), ca.vec(block_out.nz[:]))
 
 
-def assemble(w: ca.MX, args: list, fns: IntervalDerivatives, head: ca.MX, tail: ca.MX,
-             terminal: ca.MX, sense: float) -> tuple[dict, dict]:
+def assemble(w: ca.MX, segments: list, derivatives: dict, terminal: ca.MX,
+             sense: float) -> tuple[dict, dict]:
     """The NLP dict {x, f, g} and nlpsol's grad_f / jac_g / hess_lag Functions.
 
-    ``args`` are the interval Function's inputs as MX of w, one column per interval (a
-    1 x 1 argument is shared by all intervals); ``head`` and ``tail`` the constraints before
-    and after the intervals' ones; ``terminal`` the Mayer term phi (unsigned)."""
-    N = max(int(a.shape[1]) for a in args)
-    Z = ca.vertcat(*[ca.repmat(a, 1, N) if a.shape[1] == 1 and N > 1 else a for a in args])
-    nz = Z.shape[0]
-    # z_k = A_k w + b_k: constant, since every input is linear in w
-    A = ca.Function("A", [w], [ca.jacobian(ca.vec(Z), w)])(np.zeros(w.shape[0]))
-    A = ca.DM(A)
-    Zw = ca.reshape(ca.mtimes(A, w) + ca.DM(ca.Function("b", [w], [ca.vec(Z)])(0)), nz, N)
-
-    G, q = fns.value.map(N)(Zw)
-    nG = G.shape[0]
-    f = sense * (terminal + ca.sum2(q))
-    g = ca.vertcat(head, ca.vec(G), tail)
-    nlp = {"x": w, "f": f, "g": g}
-
-    dG = fns.jacobian.map(N)(Zw)
-    dq = fns.gradient.map(N)(Zw)
-    J_int = ca.mtimes(_blockdiag(dG, fns.jacobian.sparsity_out(0), N), A)
-    jac = ca.vertcat(ca.jacobian(head, w), J_int, ca.jacobian(tail, w))
-    grad = sense * (ca.gradient(terminal, w) + ca.mtimes(A.T, ca.vec(dq)))
-
+    ``segments``: the constraints in order, each an MX of w (boundary rows: differentiated by
+    CasADi) or :class:`Intervals` (rows from a mapped interval Function, differentiated by its
+    IntervalDerivatives in ``derivatives``, keyed by the interval Function's name); a phase
+    contributes [its head, its intervals, its tail], a multi-phase NLP one triple per phase
+    and its linkages. ``terminal``: the Mayer terms (unsigned), f = sense (terminal + the
+    intervals' quadratures)."""
+    g_parts, jac_parts, H_int, quad, grad_q = [], [], 0, 0, 0
     lam_f = ca.MX.sym("lam_f")
-    lam_g = ca.MX.sym("lam_g", g.shape[0])
-    nh, nt = head.shape[0], tail.shape[0]
-    mu = ca.reshape(lam_g[nh:nh + N * nG], nG, N)
-    Hb = fns.hessian.map(N)(Zw, mu, sense * lam_f)
-    H_int = ca.mtimes(A.T, ca.mtimes(_blockdiag(Hb, fns.hessian.sparsity_out(0), N), A))
-    boundary = sense * lam_f * terminal + ca.dot(lam_g[:nh], head) \
-        + ca.dot(lam_g[nh + N * nG:nh + N * nG + nt], tail)
+    rows = sum(int(seg.shape[0]) if isinstance(seg, ca.MX) else
+               seg.N * derivatives[seg.interval.name()].value.size1_out(0) for seg in segments)
+    lam_g = ca.MX.sym("lam_g", rows)
+    boundary, off = sense * lam_f * terminal, 0
+    for seg in segments:
+        if isinstance(seg, ca.MX):
+            n = int(seg.shape[0])
+            g_parts.append(seg)
+            jac_parts.append(ca.jacobian(seg, w))
+            if n:
+                boundary = boundary + ca.dot(lam_g[off:off + n], seg)
+            off += n
+            continue
+        fns, N = derivatives[seg.interval.name()], seg.N
+        Z = ca.vertcat(*[ca.repmat(a, 1, N) if a.shape[1] == 1 and N > 1 else a
+                         for a in seg.args])
+        nz = Z.shape[0]
+        # z_k = A_k w + b_k: constant, since every input is linear in w
+        A = ca.DM(ca.Function("A", [w], [ca.jacobian(ca.vec(Z), w)])(np.zeros(w.shape[0])))
+        Zw = ca.reshape(ca.mtimes(A, w) + ca.DM(ca.Function("b", [w], [ca.vec(Z)])(0)), nz, N)
+        G, q = fns.value.map(N)(Zw)
+        nG = G.shape[0]
+        g_parts.append(ca.vec(G))
+        quad = quad + ca.sum2(q)
+        jac_parts.append(ca.mtimes(_blockdiag(fns.jacobian.map(N)(Zw),
+                                              fns.jacobian.sparsity_out(0), N), A))
+        grad_q = grad_q + ca.mtimes(A.T, ca.vec(fns.gradient.map(N)(Zw)))
+        mu = ca.reshape(lam_g[off:off + N * nG], nG, N)
+        Hb = fns.hessian.map(N)(Zw, mu, sense * lam_f)
+        H_int = H_int + ca.mtimes(A.T, ca.mtimes(_blockdiag(Hb, fns.hessian.sparsity_out(0),
+                                                            N), A))
+        off += N * nG
+    f = sense * (terminal + quad)
+    g = ca.vertcat(*g_parts)
+    nlp = {"x": w, "f": f, "g": g}
+    jac = ca.vertcat(*jac_parts)
+    grad = sense * (ca.gradient(terminal, w) + grad_q)
     H_bnd, _ = ca.hessian(boundary, w)
     p = ca.MX.sym("p", 0, 1)
     options = {
@@ -114,35 +130,40 @@ def nlp_functions(nlp, derivatives: str = "interval", codegen: str = "auto",
     Functions to C when a compiler works, else evaluate them as SX), "on" (compiler
     required), "off". ``log(message)`` hears of a compilation before it starts."""
     import time
-
-    from .codegen import CodegenUnavailable, auto_reason, compile_functions, model_hash
     if derivatives == "graph" or not nlp.parts:
         return nlp.problem, {}, {"derivatives": "graph", "codegen": "off"}
     start = time.perf_counter()
-    interval = nlp.functions["interval"]
-    fns, info = None, {"derivatives": "interval", "codegen": "off"}
-    if codegen != "off":
-        # keyed by the interval Function and the code that differentiates it (this file)
-        key = model_hash([interval], Path(__file__).read_text())
-        intervals = max(int(a.shape[1]) for a in nlp.parts["args"])
-        try:
-            compiled, how = compile_functions(
-                lambda: list(dataclasses.astuple(interval_derivatives(interval))),
-                list(NAMES), key,
-                None if log is None else lambda where: log(
-                    f"compiling the interval derivatives to C (once per model, {where})"),
-                None if codegen == "on" else lambda functions: auto_reason(functions,
-                                                                           intervals))
-            fns = IntervalDerivatives(*compiled)
-            info["codegen"] = how
-        except CodegenUnavailable as exc:
-            if codegen == "on":
-                raise
-            info["codegen"] = f"unavailable ({exc})"
-    if fns is None:
-        fns = interval_derivatives(interval)
-    info["codegen_time_s"] = time.perf_counter() - start
     p = nlp.parts
-    problem, options = assemble(p["w"], p["args"], fns, p["head"], p["tail"], p["terminal"],
-                                p["sense"])
+    blocks = [seg for seg in p["segments"] if isinstance(seg, Intervals)]
+    derivatives, hows = {}, []
+    for block in blocks:   # one interval Function per phase
+        fns, how = _derivatives(block, codegen, log)
+        derivatives[block.interval.name()] = fns
+        hows.append(how)
+    info = {"derivatives": "interval", "codegen": hows[0] if len(set(hows)) == 1 else
+            "; ".join(f"{b.interval.name()}: {h}" for b, h in zip(blocks, hows)),
+            "codegen_time_s": time.perf_counter() - start}
+    problem, options = assemble(p["w"], p["segments"], derivatives, p["terminal"], p["sense"])
     return problem, options, info
+
+
+def _derivatives(block: Intervals, codegen: str, log) -> tuple[IntervalDerivatives, str]:
+    """The interval's derivative Functions: compiled C (cached per model) or SX, and how."""
+    from .codegen import CodegenUnavailable, auto_reason, compile_functions, model_hash
+    interval = block.interval
+    if codegen == "off":
+        return interval_derivatives(interval), "off"
+    # keyed by the interval Function and the code that differentiates it (this file)
+    key = model_hash([interval], Path(__file__).read_text())
+    try:
+        compiled, how = compile_functions(
+            lambda: list(dataclasses.astuple(interval_derivatives(interval))),
+            list(NAMES), key,
+            None if log is None else lambda where: log(
+                f"compiling the interval derivatives to C (once per model, {where})"),
+            None if codegen == "on" else lambda functions: auto_reason(functions, block.N))
+        return IntervalDerivatives(*compiled), how
+    except CodegenUnavailable as exc:
+        if codegen == "on":
+            raise
+        return interval_derivatives(interval), f"unavailable ({exc})"

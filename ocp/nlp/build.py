@@ -10,10 +10,12 @@ import numpy as np
 from ..dae.index1 import build_dae
 from ..errors import OcpError
 from ..frontend.config import Config
+from ..frontend.phases import MultiPhaseSpec
 from ..model.compile import Model, compile_model
 from ..transcription.collocation import scheme
 from ..transcription.direct import NLP, resolve_controls, transcribe
 from .limits import check_config
+from .multiphase import multiphase_nlp
 
 
 @dataclass(frozen=True)
@@ -27,8 +29,13 @@ class Compiled:
 
 def compile_config(config: Config, mesh=None, dae=None) -> Compiled:
     """YAML spec -> Model -> DAE -> collocation NLP (timed); ``mesh`` (node fractions)
-    replaces the uniform mesh, ``dae`` reuses an already built model and DAE."""
+    replaces the uniform mesh, ``dae`` reuses an already built model and DAE. A multi-phase
+    problem is built phase by phase and joined (:func:`ocp.nlp.multiphase.multiphase_nlp`;
+    ``model`` is then its first phase's)."""
     start = time.perf_counter()
+    if isinstance(config.problem, MultiPhaseSpec):
+        model, nlp = multiphase_nlp(config)
+        return Compiled(config, model, nlp, time.perf_counter() - start)
     if dae is None:
         dae = build_dae(compile_model(config.problem), config.constraints)
     model = dae.model

@@ -74,16 +74,23 @@ def from_bounds(nlp) -> Scaling:
                 D[ix] = typical(ix)
                 if kind == "state":
                     S[nlp.g_index["defect"][i].ravel().astype(int)] = 1.0 / D[ix[0]]
-    for name in ("tf", "durations"):
-        ix = idx[name].ravel().astype(int)
+    for name in ("tf", "t0", "durations"):
+        ix = idx.get(name, np.zeros(0, int)).ravel().astype(int)
         if ix.size:
             D[ix] = typical(ix)
     return Scaling(D, S)
 
 
 def make_scaling(nlp, method: str) -> Scaling:
-    """The scaling a config's ``solver.scaling`` names."""
-    return from_bounds(nlp) if method == "bounds" else identity(nlp)
+    """The scaling a config's ``solver.scaling`` names; a multi-phase NLP's from each phase's
+    (each view scales its own entries and leaves the others at 1)."""
+    if method != "bounds":
+        return identity(nlp)
+    if nlp.phases:
+        parts = [from_bounds(v) for v in nlp.phases]
+        return Scaling(np.prod([p.D for p in parts], axis=0), np.prod([p.S for p in parts],
+                                                                      axis=0))
+    return from_bounds(nlp)
 
 
 def scale_problem(problem: dict, options: dict, scaling: Scaling) -> tuple[dict, dict]:

@@ -31,7 +31,9 @@ from ..errors import OcpError
 
 MAX_SUMMARY_BYTES = 64 * 2**20
 MAX_ARRAY_BYTES = 4 * 2**30
-MAX_COMPRESSION = 20     # np.savez stores arrays uncompressed; a denser member is a bomb
+MAX_COMPRESSION = 20     # our arrays are stored uncompressed; a denser member is a bomb
+RUN_ID = "bundle/run_id"  # the run id's array in solution.npz (no variable name has a '/')
+FIGURE_SUFFIXES = (".png", ".svg", ".pdf", ".gif")
 RESULT_FILES = ("summary.json", "solution.npz")
 _RENAME_EXCHANGE = 2
 
@@ -51,13 +53,28 @@ OURS = frozenset(("summary.json", "solution.npz", "plots", "report.html", "refin
 """The entries ocp writes in a results directory; a directory with anything else is not ours."""
 
 
+def _figures_only(d: Path, prefix: str = "") -> list[str]:
+    """Entries of a plots/ or compare/ directory that are not figures ocp draws there."""
+    return [f"{d.name}/{e.name}" for e in os.scandir(d)
+            if not (e.is_file(follow_symlinks=False) and e.name.startswith(prefix)
+                    and e.name.endswith(FIGURE_SUFFIXES))]
+
+
 def _foreign_entries(d: Path) -> list[str]:
-    """Why directory ``d`` may not be replaced: entries ocp does not write there, or a
-    summary.json that is not an ocp summary (empty list: an empty or ocp results directory)."""
+    """Why directory ``d`` may not be replaced: entries ocp does not write there (looked for
+    inside plots/, compare/ and refined/ too), or a summary.json that is not an ocp summary
+    (empty list: an empty or ocp results directory). A killed drawing's staging directory
+    (.plots.tmp-*) is ocp's."""
     names = sorted(e.name for e in os.scandir(d))
     if not names:
         return []
-    foreign = [n for n in names if n not in OURS]
+    foreign = [n for n in names if n not in OURS and not n.startswith(".plots.tmp-")]
+    for sub_dir, check in (("plots", lambda x: _figures_only(x)),
+                           ("compare", lambda x: _figures_only(x, "compare_")),
+                           ("refined", lambda x: [f"refined/{n}" for n in _foreign_entries(x)])):
+        x = d / sub_dir
+        if sub_dir in names:
+            foreign += check(x) if x.is_dir() and not x.is_symlink() else [sub_dir]
     if not foreign:
         try:
             summary = read_summary(d)
@@ -257,7 +274,7 @@ def read_arrays(path: str | Path, max_bytes: int | None = None) -> dict:
                     shape, _, dtype = read_header(fh)
                     if dtype.hasobject:
                         raise OcpError("arrays of Python objects are not read", file=str(path))
-                    if dtype.kind not in "fiub" and info.filename != "run_id.npy":
+                    if dtype.kind not in "fiub" and info.filename != RUN_ID + ".npy":
                         raise OcpError(f"array '{info.filename[:-4][:60]}' is not numeric",
                                        file=str(path))
                     if info.compress_type != zipfile.ZIP_STORED and \
@@ -289,7 +306,7 @@ def read_results(results: str | Path) -> tuple[dict, dict]:
                            "expected)", file=str(results))
     summary = read_summary(results)
     arrays = read_arrays(results / "solution.npz")
-    npz_id = str(arrays.pop("run_id")) if "run_id" in arrays else None
+    npz_id = str(arrays.pop(RUN_ID)) if RUN_ID in arrays else None
     if not isinstance(summary.get("run_id"), str) or npz_id is None:
         raise OcpError("not written by this version of ocp (no run_id): solve again",
                        file=str(results))
@@ -330,3 +347,13 @@ def _check_summary(s: dict, arrays: dict, where: str) -> None:
             isinstance(a, dict) and isinstance(a.get("arcs"), list)
             and isinstance(a.get("switching_times"), list) for a in arcs.values()):
         bad("summary.json's arcs")
+
+
+def write_arrays(path: Path, arrays: dict) -> None:
+    """An .npz file (np.load reads it) of ``arrays``, members stored uncompressed, written
+    member by member (np.savez's keyword arguments would collide with arrays named 'file' or
+    'allow_pickle')."""
+    with zipfile.ZipFile(path, "x", compression=zipfile.ZIP_STORED, allowZip64=True) as z:
+        for name, a in arrays.items():
+            with z.open(name + ".npy", "w", force_zip64=True) as fh:
+                np.lib.format.write_array(fh, np.asanyarray(a), allow_pickle=False)

@@ -38,6 +38,15 @@ def _grid(n: int):
     return fig, axes.ravel()[:n]
 
 
+def _mark_phases(ax, summary):
+    """A dashed line at each phase boundary of a multi-phase result, the phase named."""
+    for ph in summary.get("phases", [])[1:]:
+        ax.axvline(ph["t0"], color="0.4", ls="--", lw=0.8)
+        ax.annotate(ph["name"], (ph["t0"], 1.0), xycoords=("data", "axes fraction"),
+                    fontsize=7, color="0.3", ha="left", va="top", xytext=(2, -2),
+                    textcoords="offset points")
+
+
 def _shade_arcs(ax, arcs: dict | None):
     for a in (arcs or {}).get("arcs", []):
         ax.axvspan(a["start"], a["end"], color=ARC_COLOURS.get(a["kind"], "#eeeeee"),
@@ -71,6 +80,7 @@ def _variables_figure(summary, sol, kind: str):
         for b in item["bounds"]:
             if b is not None:
                 ax.axhline(b, color="k", ls=":", lw=0.8)
+        _mark_phases(ax, summary)
         ax.set_xlabel(f"t [{tu}]")
         ax.set_ylabel(_label(name, item["unit"]))
     fig.suptitle(f"{summary['problem']}: {kind}")
@@ -95,6 +105,7 @@ def _series_figure(summary, sol, prefix: str, title: str, names, ylabel, zero=Fa
             ax.axhline(0.0, color="k", lw=0.8)
         for ts in (times or {}).get(n, []):
             ax.axvline(ts, color="r", ls="--", lw=0.8)
+        _mark_phases(ax, summary)
         ax.set_xlabel(f"t [{tu}]")
         ax.set_ylabel(ylabel(n))
     fig.suptitle(f"{summary['problem']}: {title}")

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from ..solver.result import Result
+from .bundle import RUN_ID, write_arrays
 from .serialise import essential_arrays, solution_arrays, summary
 
 
@@ -52,8 +53,7 @@ def write_result(result: Result, directory: Path, run_id: str, extra: dict | Non
         arrays = essential_arrays(result)
     summary_ = {**summary(result), **(extra or {}), "run_id": run_id}
     summary_["analysis_errors"] = summary_.get("analysis_errors", []) + errors
-    with open(directory / "solution.npz", "xb") as fh:
-        np.savez(fh, run_id=np.array(run_id), **arrays)
+    write_arrays(directory / "solution.npz", {**arrays, RUN_ID: np.array(run_id)})
     with open(directory / "summary.json", "xb") as fh:
         fh.write(summary_json(summary_))
 
@@ -131,7 +131,21 @@ def _f(v, spec: str) -> str:
 
 
 def pmp_table(s: dict) -> str:
-    """The Pontryagin checks and the arcs of every bounded control, as text."""
+    """The Pontryagin checks and the arcs of every bounded control, as text (per phase for a
+    multi-phase problem, with the linkages' multipliers: the costates' jumps)."""
+    if "phases" in s:
+        lines = []
+        for ph in s["phases"]:
+            lines.append(f"\n  phase {ph['name']} [{_f(ph['t0'], '.6g')}, {_f(ph['tf'], '.6g')}]"
+                         f": max defect {_f(ph['max_defect'], '.2e')}")
+            lines.append(pmp_table(ph).lstrip("\n"))
+        if s.get("linkages"):
+            lines.append("  linkages (value, multiplier):")
+            for name, v in s["linkages"].items():
+                lines.append(f"    {name:<28} " + ", ".join(
+                    f"{_f(a, '.2e')}, {_f(b, '.4g')}" for a, b in zip(v["value"],
+                                                                    v["multiplier"])))
+        return "\n".join(x for x in lines if x)
     if "pmp" not in s:
         return ""
     lines = ["", "  Pontryagin checks (value / tolerance):"]

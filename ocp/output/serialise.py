@@ -10,8 +10,28 @@ import numpy as np
 from ..solver.result import Result
 
 
+def _names(result: Result) -> tuple[list, list]:
+    """State and control names of the result's trajectory rows (all phases' for a joined)."""
+    rs = result.phases or (result,)
+    return (list(dict.fromkeys(n for r in rs for n in r.compiled.model.state_names)),
+            list(dict.fromkeys(n for r in rs for n in r.compiled.model.control_names)))
+
+
+def _transcription(result: Result) -> dict:
+    cfg, nlp = result.compiled.config, result.compiled.nlp
+    tr = cfg.transcription.for_phase(nlp.name) if nlp.name else cfg.transcription
+    return ({"method": tr.method, "intervals": int(nlp.N), "controls": nlp.controls}
+            | ({"degree": tr.degree} if tr.method == "radau" else {}))
+
+
+PHASE_KEYS = ("problem", "tf", "max_defect", "max_constraint_violation", "max_bound_violation",
+              "max_reintegration_error", "transcription", "variables", "holonomic",
+              "mechanics", "pmp", "pmp_warnings", "arcs", "outputs", "analysis_errors")
+
+
 def summary(result: Result) -> dict:
-    """The record written to summary.json."""
+    """The record written to summary.json (a multi-phase result: the whole horizon's, with
+    each phase's own record under ``phases`` and the linkages' values and multipliers)."""
     cfg = result.compiled.config
     c = result.checks
     out = {
@@ -26,17 +46,25 @@ def summary(result: Result) -> dict:
         "max_constraint_violation": c.max_constraint_violation,
         "max_bound_violation": c.max_bound_violation,
         "max_reintegration_error": c.max_reintegration_error,
-        "transcription": {"method": cfg.transcription.method,
-                          "intervals": int(result.compiled.nlp.N),
-                          "controls": result.compiled.nlp.controls}
-        | ({"degree": cfg.transcription.degree}
-           if cfg.transcription.method == "radau" else {}),
+        "transcription": _transcription(result.phases[0] if result.phases else result),
         "config": cfg.file, "problem_file": cfg.problem.file,
         "overrides": list(cfg.overrides),
         "variables": _variables(result),
         "analysis_errors": list(result.analysis_errors),
     }
-    if result.compiled.nlp.dae.nc:
+    if result.phases:
+        out["phases"] = []
+        for r in result.phases:
+            own = summary(r)
+            t = r.trajectory.t
+            out["phases"].append({"name": r.compiled.nlp.name, "t0": float(t[0]),
+                                  **{k: own[k] for k in PHASE_KEYS if k in own}})
+        nlp = result.compiled.nlp
+        g = np.array(ca.Function("g", [nlp.problem["x"]], [nlp.problem["g"]])(result.w)).ravel()
+        out["linkages"] = {name: {"value": g[ix].tolist(), "multiplier":
+                                  result.lam_g[ix].tolist()}
+                           for name, ix in nlp.g_index["linkages"].items()}
+    elif result.compiled.nlp.dae.nc:
         out["holonomic"] = {
             "constraints": list(result.compiled.model.mech.constraint_names),
             "method": cfg.constraints.method,
@@ -84,6 +112,16 @@ def _ipopt_options(result: Result) -> dict:
 
 def _variables(result: Result) -> dict:
     """Names, units and bounds of the states and controls (for plots and readers)."""
+    if result.phases:   # every phase's names; a name's unit and bounds from its first phase
+        parts = [_variables(r) for r in result.phases]
+        first = {}
+        for part in parts:
+            for kind in ("states", "controls"):
+                for item in part[kind]:
+                    first.setdefault((kind, item["name"]), item)
+        return {"time_unit": parts[0]["time_unit"],
+                **{kind: [v for (k, _), v in first.items() if k == kind]
+                   for kind in ("states", "controls")}}
     m = result.compiled.model
     fin = lambda v: float(v) if np.isfinite(v) else None  # noqa: E731
     return {"time_unit": m.units.get("t", "s"),
@@ -112,11 +150,12 @@ def _body_points(result: Result) -> dict:
 def essential_arrays(result: Result) -> dict:
     """The arrays no report can fail to give: t, the states and controls at the nodes and
     stages, the raw NLP vectors (enough for plots of the variables and a warm start)."""
-    m, tr = result.compiled.model, result.trajectory
+    tr = result.trajectory
+    states, controls = _names(result)
     out = {"t": tr.t}
-    for i, n in enumerate(m.state_names):
+    for i, n in enumerate(states):
         out[n] = tr.x[i]
-    for i, n in enumerate(m.control_names):
+    for i, n in enumerate(controls):
         out[n] = tr.u[i]
     out["stage/t"], out["stage/x"], out["stage/u"] = tr.t_stage, tr.X, tr.U
     out["nlp/w"], out["nlp/lam_g"], out["nlp/lam_x"] = result.w, result.lam_g, result.lam_x
@@ -127,6 +166,8 @@ def solution_arrays(result: Result) -> dict:
     forces, outputs, drawings, references, invariants, costates and Ipopt's history."""
     m, tr = result.compiled.model, result.trajectory
     out = essential_arrays(result)
+    if result.phases:
+        return out | _phase_arrays(result)
     if m.mech is not None:
         for i, n in enumerate(m.mech.constraint_names):
             out[f"lam_{n}"] = result.lam[i]
@@ -150,6 +191,31 @@ def solution_arrays(result: Result) -> dict:
         for i, n in enumerate(m.control_names):
             out[f"switching/{n}"] = result.pmp.sigma[i]
         out["pmp/hamiltonian"] = result.pmp.hamiltonian
+    for k in ("obj", "inf_pr", "inf_du", "mu"):
+        if k in result.history:
+            out[f"ipopt/{k}"] = result.history[k]
+    return out
+
+
+def _phase_arrays(result: Result) -> dict:
+    """A multi-phase result's arrays beyond the essential ones: each phase's own arrays under
+    ``phase/<name>/`` and, side by side over the whole horizon like ``t``, the costates,
+    switching functions and Hamiltonian (NaN where a phase lacks the name)."""
+    out, states, controls = {}, *_names(result)
+    for r in result.phases:
+        name = r.compiled.nlp.name
+        for k, v in solution_arrays(r).items():
+            if not k.startswith(("nlp/", "ipopt/")):
+                out[f"phase/{name}/{k}"] = v
+    for prefix, names in (("costate/", states), ("switching/", controls),
+                          ("pmp/", ["hamiltonian"])):
+        for n in names:
+            key = prefix + n
+            parts = [out.get(f"phase/{r.compiled.nlp.name}/{key}") for r in result.phases]
+            if any(p is not None for p in parts):
+                out[key] = np.concatenate([p if p is not None else np.full(r.trajectory.t.size,
+                                                                           np.nan)
+                                           for p, r in zip(parts, result.phases)])
     for k in ("obj", "inf_pr", "inf_du", "mu"):
         if k in result.history:
             out[f"ipopt/{k}"] = result.history[k]

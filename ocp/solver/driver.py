@@ -8,7 +8,7 @@ import sys
 import casadi as ca
 import numpy as np
 
-from ..errors import SolveFailed
+from ..errors import OcpError, SolveFailed
 from ..frontend import config as frontend
 from ..nlp.build import compile_config
 from ..transcription.direct import NLP
@@ -19,6 +19,13 @@ from .warmstart import warm_start
 
 
 def model_warnings(nlp: NLP) -> list[str]:
+    """:func:`phase_warnings` of each phase (a multi-phase NLP: prefixed by the phase)."""
+    if nlp.phases:
+        return [f"phase {v.name}: {w}" for v in nlp.phases for w in phase_warnings(v)]
+    return phase_warnings(nlp)
+
+
+def phase_warnings(nlp: NLP) -> list[str]:
     """Checks at the initial guess (projected onto the invariants), before Ipopt starts:
     a mass matrix that is not positive definite, constraints that are not independent
     (rank Jc < c), an initial configuration far from Phi = 0 after the projection."""
@@ -54,6 +61,11 @@ def solve(config: frontend.Config, quiet: bool = False, strict: bool = False,
     Progress lines go to stderr unless ``quiet``; ``verbose`` shows Ipopt's own log instead.
     ``warm_start_from``: a results directory whose solution starts the solve (ocp.solver.warmstart);
     a config with ``mesh_refinement`` solves on a sequence of meshes (ocp.solver.mesh)."""
+    if isinstance(config.problem, frontend.MultiPhaseSpec) and (
+            config.mesh_refinement is not None or warm_start_from is not None):
+        raise OcpError("mesh refinement and --warm-start are not available for multi-phase "
+                       "problems yet", file=config.file,
+                       key="mesh_refinement" if config.mesh_refinement else None)
     if config.mesh_refinement is not None and warm_start_from is None:
         mr = refine_mesh(config, config.mesh_refinement["tolerance"],
                          config.mesh_refinement["max_iterations"],

@@ -17,7 +17,7 @@ from ..nlp.codegen import CodegenUnavailable
 from ..nlp.scaling import Scaling, make_scaling, scale_problem
 from ..signals import stopping
 from ..transcription.direct import NLP
-from .result import Result
+from .result import Result, joined
 
 STATUS_WORDS = {
     "Solve_Succeeded": "optimal",
@@ -116,12 +116,39 @@ def _result(comp: Compiled, w, lam_g, lam_x, cost, stats, status, ipopt_status, 
             derivatives, warm) -> Result:
     """The Result of a finished Ipopt run. Every post-solve step (checks, multipliers, forces,
     outputs, the Pontryagin certificate) runs guarded: one that fails is recorded in
-    ``analysis_errors`` with its exception, and the iterate is never lost to it."""
+    ``analysis_errors`` with its exception, and the iterate is never lost to it. A
+    multi-phase NLP is analysed phase by phase (``Result.phases``, each a Result of its view);
+    its own trajectory and checks join the phases' (ocp.solver.result.joined)."""
+    errors: list[dict] = []
+    common = dict(
+        status=status, ipopt_status=ipopt_status,
+        success=bool(stats.get("success", False)) and status in ("optimal", "acceptable"),
+        cost=cost, iterations=int(stats.get("iter_count", -1)),
+        build_time_s=comp.build_time_s, solve_time_s=solve_time, w=w, lam_g=lam_g,
+        lam_x=lam_x,
+        history={k: np.asarray(v, dtype=float) for k, v in stats.get("iterations", {}).items()},
+        timing=_timing(stats, solve_time, derivatives),
+        warm_start=None if warm is None else warm.source)
+    nlp = comp.nlp
+    if not nlp.phases:
+        return Result(problem=comp.model.name, compiled=comp, **common,
+                      **_analysis(nlp, w, lam_g, lam_x, errors), analysis_errors=tuple(errors))
+    phases = []
+    for v in nlp.phases:
+        own: list[dict] = []
+        phases.append(Result(problem=f"{comp.config.problem.name}.{v.name}",
+                             compiled=Compiled(comp.config, v.dae.model, v, comp.build_time_s),
+                             **common, **_analysis(v, w, lam_g, lam_x, own),
+                             analysis_errors=tuple(own)))
+        errors += [{**e, "step": f"{v.name}: {e['step']}"} for e in own]
+    return joined(comp, tuple(phases), common, tuple(errors))
+
+
+def _analysis(nlp, w, lam_g, lam_x, errors: list) -> dict:
+    """The post-solve fields of a Result for a single-phase NLP (or a phase's view)."""
     from ..analysis.checks import Checks, checks, evaluate_outputs, extract, multipliers_at_nodes
     from ..analysis.forces import force_report
     from ..analysis.pmp import pmp_report
-    nlp, m = comp.nlp, comp.model
-    errors: list[dict] = []
 
     def attempt(step: str, fn, fallback):
         try:
@@ -132,22 +159,16 @@ def _result(comp: Compiled, w, lam_g, lam_x, cost, stats, status, ipopt_status, 
             return fallback
 
     tr = extract(nlp, w)
-    return Result(
-        problem=m.name, status=status, ipopt_status=ipopt_status,
-        success=bool(stats.get("success", False)) and status in ("optimal", "acceptable"),
-        cost=cost, tf=tr.tf, iterations=int(stats.get("iter_count", -1)),
-        build_time_s=comp.build_time_s, solve_time_s=solve_time, trajectory=tr,
+    mech = nlp.dae.model.mech is not None
+    return dict(
+        tf=tr.tf, trajectory=tr,
         checks=attempt("checks", lambda: checks(nlp, w, tr), Checks.unavailable()),
         lam=attempt("multipliers", lambda: multipliers_at_nodes(nlp, tr),
                     np.full((nlp.dae.nc, tr.t.size), np.nan)),
         forces=attempt("forces", lambda: force_report(nlp.dae, tr, nlp.scheme.b), None)
-        if m.mech is not None else None,
+        if mech else None,
         outputs=attempt("outputs", lambda: evaluate_outputs(nlp, tr), {}),
-        pmp=attempt("pmp", lambda: pmp_report(nlp, tr, w, lam_g, lam_x), None),
-        w=w, lam_g=lam_g, lam_x=lam_x, compiled=comp,
-        history={k: np.asarray(v, dtype=float) for k, v in stats.get("iterations", {}).items()},
-        timing=_timing(stats, solve_time, derivatives),
-        warm_start=None if warm is None else warm.source, analysis_errors=tuple(errors))
+        pmp=attempt("pmp", lambda: pmp_report(nlp, tr, w, lam_g, lam_x), None))
 
 
 def _timing(stats: dict, solve_time: float, derivatives: dict) -> dict:

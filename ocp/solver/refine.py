@@ -58,6 +58,8 @@ def refine_structure(result: Result, intervals: int | None = None,
     """Re-solve ``result``'s arc sequence with the switching times as decision variables.
     ``intervals`` (default: the first solve's) are shared among the phases by duration, at
     least four per phase."""
+    if result.phases:
+        raise RefinementNotApplicable("a multi-phase problem: its phases are already given")
     if result.pmp is None or not result.pmp.arcs:
         raise RefinementNotApplicable("no bounded control with arcs to refine")
     if any(a["chattering"] for a in result.pmp.arcs.values()):

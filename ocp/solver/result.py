@@ -42,8 +42,52 @@ class Result:
     warm_start: str | None = None                # None, "same mesh" or "interpolated"
     mesh_refinement: dict | None = None          # ocp.solver.mesh.MeshRefinement.summary()
     analysis_errors: tuple = ()                  # ({"step", "error"}, ...) of failed reports
+    phases: tuple = ()                           # multi-phase: one Result per phase (its view)
 
     @property
     def message(self) -> str:
         return ("solved to optimality" if self.status == "optimal"
                 else f"solve did not converge: {self.status} (Ipopt: {self.ipopt_status})")
+
+
+def joined(comp: Compiled, phases: tuple, common: dict, errors: tuple) -> Result:
+    """The whole-horizon Result of a multi-phase solve: the phases' node values side by side
+    in time (a boundary time appears twice, once per phase; a state or control a phase lacks
+    is NaN there), the worst of each check over the phases, no certificate of its own (each
+    phase has one)."""
+    from ..analysis.checks import Checks, Trajectory
+    states = list(dict.fromkeys(n for r in phases for n in r.compiled.model.state_names))
+    controls = list(dict.fromkeys(n for r in phases for n in r.compiled.model.control_names))
+
+    def rows(names, which, r, shape):
+        own = list(getattr(r.compiled.model, which))
+        arr = getattr(r.trajectory, {"state_names": "x", "control_names": "u"}[which])
+        return np.stack([arr[own.index(n)] if n in own else np.full(shape, np.nan)
+                         for n in names]) if names else np.zeros((0,) + shape)
+
+    def stage(names, which, r, key):
+        own = list(getattr(r.compiled.model, which))
+        arr = getattr(r.trajectory, key)
+        return np.stack([arr[own.index(n)] if n in own else np.full(arr.shape[1:], np.nan)
+                         for n in names]) if names else np.zeros((0,) + arr.shape[1:])
+    trs = [r.trajectory for r in phases]
+    tr = Trajectory(
+        np.concatenate([t.t for t in trs]),
+        np.hstack([rows(states, "state_names", r, r.trajectory.t.shape) for r in phases]),
+        np.hstack([rows(controls, "control_names", r, r.trajectory.t.shape) for r in phases]),
+        np.hstack([t.t_stage for t in trs]),
+        np.concatenate([stage(states, "state_names", r, "X") for r in phases], axis=2),
+        np.concatenate([stage(controls, "control_names", r, "U") for r in phases], axis=2),
+        trs[-1].tf, np.concatenate([t.h for t in trs]))
+    cs = [r.checks for r in phases]
+
+    def worst(name):
+        vals = [getattr(c, name) for c in cs]
+        return None if any(v is None for v in vals) else float(np.max(vals))
+    checks = Checks(*(worst(f) for f in ("max_defect", "max_constraint_violation",
+                                         "max_bound_violation", "max_phi_nodes",
+                                         "max_phid_nodes", "max_phi_resampled",
+                                         "max_phid_resampled", "max_reintegration_error")))
+    return Result(problem=comp.config.problem.name, compiled=comp, **common, tf=tr.tf,
+                  trajectory=tr, checks=checks, lam=np.zeros((0, tr.t.size)), forces=None,
+                  outputs={}, pmp=None, analysis_errors=errors, phases=phases)

@@ -23,6 +23,7 @@ import numpy as np
 
 from .collocation import Scheme
 from ..dae.index1 import DAE, project_onto_invariants
+from .layout import Intervals
 
 
 @dataclass(frozen=True)
@@ -41,7 +42,9 @@ class NLP:
     dae: DAE
     functions: dict = field(repr=False)
     controls: str = "node"   # "node" | "piecewise-constant"
-    parts: dict = field(default_factory=dict, repr=False)   # w, args, head, tail, terminal
+    parts: dict = field(default_factory=dict, repr=False)   # w, segments, terminal, sense
+    phases: tuple = ()       # a multi-phase NLP: one single-phase view per phase (.phases)
+    name: str = ""           # a phase view: the phase's name
 
     @property
     def N(self) -> int:
@@ -51,8 +54,10 @@ class NLP:
         """Node times and final time at a decision vector w."""
         m = self.dae.model
         tf = float(w[self.w_index["tf"][0]]) if m.free_tf else m.tf_value
-        d = w[self.w_index["durations"]] if self.w_index["durations"].size else [tf - m.t0]
-        return m.t0 + self.E @ np.asarray(d, dtype=float), tf
+        it0 = self.w_index.get("t0", np.zeros(0, int))
+        t0 = float(w[it0[0]]) if it0.size else m.t0
+        d = w[self.w_index["durations"]] if self.w_index["durations"].size else [tf - t0]
+        return t0 + self.E @ np.asarray(d, dtype=float), tf
 
 
 def _functions(dae: DAE):
@@ -146,7 +151,8 @@ def phase_matrix(phases) -> np.ndarray:
 
 
 def transcribe(dae: DAE, sc: Scheme, N: int, controls: str = "node",
-               phases: tuple | None = None, mesh: np.ndarray | None = None) -> NLP:
+               phases: tuple | None = None, mesh: np.ndarray | None = None,
+               free_t0: bool = False) -> NLP:
     """Build the collocation NLP on a uniform mesh of N intervals.
 
     ``controls``: "node" (a control at every stage, shared at the nodes for Lobatto schemes)
@@ -154,7 +160,9 @@ def transcribe(dae: DAE, sc: Scheme, N: int, controls: str = "node",
     ``phases``: ((intervals, duration guess), ...) splits the horizon into phases whose
     durations are decision variables (summing to tf - t0), each meshed uniformly.
     ``mesh``: node fractions 0 = tau_0 < ... < tau_N = 1 of a non-uniform single-phase mesh
-    (t_k = t0 + tau_k (tf - t0)); N is then len(mesh) - 1."""
+    (t_k = t0 + tau_k (tf - t0)); N is then len(mesh) - 1. ``free_t0``: the initial time is
+    a decision variable (w entry "t0", after tf; guessed at the model's t0), as for a phase
+    that starts where another ends (ocp.transcription.phases)."""
     if phases is not None:
         N = sum(n for n, _ in phases)
     elif mesh is not None:
@@ -180,7 +188,7 @@ def transcribe(dae: DAE, sc: Scheme, N: int, controls: str = "node",
     nz = sum(r for _, r in block)
     ntail = sum(r for _, r in tail)
     P = len(phases) if phases else 0
-    nw = N * nz + ntail + (1 if m.free_tf else 0) + P
+    nw = N * nz + ntail + (1 if m.free_tf else 0) + (1 if free_t0 else 0) + P
 
     w = ca.MX.sym("w", nw)
     Z = ca.reshape(w[: N * nz], nz, N)
@@ -206,12 +214,15 @@ def transcribe(dae: DAE, sc: Scheme, N: int, controls: str = "node",
     idx["slack"] = Zi[rows["slack"], :]
     itf = N * nz + ntail
     idx["tf"] = np.array([itf]) if m.free_tf else np.array([], dtype=int)
+    it0 = itf + (1 if m.free_tf else 0)
+    idx["t0"] = np.array([it0]) if free_t0 else np.array([], dtype=int)
     idx["durations"] = np.arange(nw - P, nw)
     tf = w[itf] if m.free_tf else ca.MX(m.tf_value)
+    t0 = w[it0] if free_t0 else ca.MX(m.t0)
     E = phase_matrix([n for n, _ in phases]) if phases else (
         mesh[:, None] if mesh is not None else np.linspace(0, 1, N + 1)[:, None])
-    d = w[nw - P:] if phases else tf - m.t0
-    t_nodes_mx = (m.t0 + ca.mtimes(ca.DM(E), d)).T                 # 1 x (N + 1)
+    d = w[nw - P:] if phases else tf - t0
+    t_nodes_mx = (t0 + ca.mtimes(ca.DM(E), d)).T                   # 1 x (N + 1)
     Xint = Z[rows["X_int"], :]
     Uint = Z[rows["U_int"], :]
     args = [x_nodes[:, :N], uk, Xint, Uint, x_nodes[:, 1:], uk1, Z[rows["slack"], :],
@@ -222,20 +233,21 @@ def transcribe(dae: DAE, sc: Scheme, N: int, controls: str = "node",
     # node 0: path constraints (state-only ones for Radau) and invariants -------------------
     x0 = x_nodes[:, 0]
     if lob or pc:
-        g0 = [fns["path"](x0, u_nodes[:, 0] if lob else uk1[:, 0], m.t0, tf)]
+        g0 = [fns["path"](x0, u_nodes[:, 0] if lob else uk1[:, 0], t0, tf)]
         n_path0 = fns["path"].size1_out(0)
     else:
-        g0 = [fns["state_path"](x0, m.t0, tf)]
+        g0 = [fns["state_path"](x0, t0, tf)]
         n_path0 = fns["state_path"].size1_out(0)
     if nc:
         g0.append(fns["inv"](x0))
     bc = fns["bc"](x0, x_nodes[:, N], tf)
     G = ca.vertcat(defect, path, inv)
-    span = ca.sum1(d) - (tf - m.t0) if phases else ca.MX(0, 1)   # durations fill [t0, tf]
+    span = ca.sum1(d) - (tf - t0) if phases else ca.MX(0, 1)   # durations fill [t0, tf]
     g = ca.vertcat(*g0, ca.vec(G), bc, span)
     J = m.sense * (fns["phi"](x_nodes[:, N], tf) + ca.sum2(quad))
     # the same NLP in pieces, for derivatives assembled per interval (ocp.nlp.assembly)
-    parts = {"w": w, "args": args, "head": ca.vertcat(*g0), "tail": ca.vertcat(bc, span),
+    parts = {"w": w, "segments": [ca.vertcat(*g0), Intervals(interval, tuple(args)),
+                                  ca.vertcat(bc, span)],
              "terminal": fns["phi"](x_nodes[:, N], tf), "sense": m.sense}
 
     # constraint index map -------------------------------------------------------------------
@@ -301,6 +313,7 @@ def transcribe(dae: DAE, sc: Scheme, N: int, controls: str = "node",
     if m.free_tf:
         w0[itf] = tfg
     w0[idx["durations"]] = dg if phases else []
+    w0[idx["t0"]] = m.t0 if free_t0 else []
     if nc:  # put the guessed configurations on the constraint manifold
         for key in ("x", "X_int"):
             ix = idx[key].reshape(nx, -1)

@@ -1,0 +1,92 @@
+"""A multi-phase config -> its phases' Models, DAEs and NLPs, joined (ocp.transcription.phases).
+
+Each phase is a complete single-phase problem (the front end merged the top-level defaults
+into it), compiled and transcribed with its own transcription (``transcription.phases``);
+a phase after the first has a free initial time, guessed at the previous phase's final-time
+guess. The boundary values of all phases form one namespace (``<phase>.initial.<x>``,
+``<phase>.final.<x>``, ``<phase>.t0``, ``<phase>.tf``, ``first``/``last``, the parameters,
+``tf`` and the last phase's states): the linkages and the global terminal cost are compiled
+in it as SX and evaluated on the joined w.
+"""
+from __future__ import annotations
+
+import dataclasses
+
+import casadi as ca
+import numpy as np
+
+from ..dae.index1 import build_dae
+from ..frontend.expr import Scope, compile_expr, compile_relation
+from ..frontend.phases import MultiPhaseSpec, boundary_names
+from ..model.compile import Model, compile_model
+from ..transcription.collocation import scheme
+from ..transcription.direct import NLP, resolve_controls, transcribe
+from ..transcription.phases import Boundary, Linkage, join
+from .limits import check
+
+
+def _boundary_symbols(multi: MultiPhaseSpec, models: list[Model]):
+    """SX symbols of every phase's boundary values, and the scope naming them."""
+    syms = [(ca.SX.sym(f"x0_{p.name}", m.nx), ca.SX.sym(f"xf_{p.name}", m.nx),
+             ca.SX.sym(f"t0_{p.name}"), ca.SX.sym(f"tf_{p.name}"))
+            for p, m in zip(multi.phases, models)]
+    names: dict = dict(models[0].parameters)
+    for dotted, (i, kind, state) in boundary_names(multi).items():
+        x0, xf, t0, tf = syms[i]
+        names[dotted] = {"t0": t0, "tf": tf}.get(kind) if state is None else (
+            (x0 if kind == "initial" else xf)[models[i].state_names.index(state)])
+    last = models[-1]
+    names["tf"] = syms[-1][3]
+    for k, s in enumerate(last.state_names):
+        names.setdefault(s, syms[-1][1][k])
+    return syms, Scope(names, None, "dot() has no meaning at a phase boundary")
+
+
+def _evaluator(syms, expr: ca.SX):
+    """expr of the boundary symbols as a function of the phases' Boundary values (MX)."""
+    flat = [s for group in syms for s in group]
+    fn = ca.Function("boundary", flat, [expr])
+
+    def at(bounds: list[Boundary]) -> ca.MX:
+        return fn(*[v for b in bounds for v in (b.x0, b.xf, b.t0, b.tf)])
+    return at
+
+
+def multiphase_nlp(config) -> tuple[Model, NLP]:
+    """The first phase's Model and the joined NLP of ``config.problem`` (a MultiPhaseSpec)."""
+    multi: MultiPhaseSpec = config.problem
+    models, nlps, previous_tf = [], [], None
+    for i, ph in enumerate(multi.phases):
+        model = compile_model(ph.spec)
+        if i > 0:   # starts where the previous phase ends: guess its start there
+            model = dataclasses.replace(model, t0=previous_tf)
+        dae = build_dae(model, config.constraints)
+        tr = config.transcription.for_phase(ph.name)
+        sc, controls = scheme(tr.method, tr.degree), resolve_controls(dae, tr.controls)
+        check(dae, sc, tr.intervals, controls, config.file, f"transcription (phase {ph.name})")
+        nlps.append((ph.name, transcribe(dae, sc, tr.intervals, controls, free_t0=i > 0)))
+        models.append(model)
+        previous_tf = model.tf_guess
+    syms, scope = _boundary_symbols(multi, models)
+    rows = []   # (name, SX, lb, ub)
+    for p in range(len(models) - 1):
+        rows.append((f"time {multi.phases[p].name}->{multi.phases[p + 1].name}",
+                     syms[p + 1][2] - syms[p][3], 0.0, 0.0))
+    for p, state in multi.continuity:
+        a, b = models[p], models[p + 1]
+        rows.append((f"{state} {multi.phases[p].name}->{multi.phases[p + 1].name}",
+                     syms[p + 1][0][b.state_names.index(state)]
+                     - syms[p][1][a.state_names.index(state)], 0.0, 0.0))
+    for k, e in enumerate(multi.linkages):
+        for j, r in enumerate(compile_relation(e.text, scope, e.where)):
+            rows.append((f"linkages[{k}]" + (f"[{j}]" if j else ""), r.g, r.lb, r.ub))
+    evaluators = [(name, _evaluator(syms, g), lb, ub) for name, g, lb, ub in rows]
+
+    def links(bounds):
+        return [Linkage(name, at(bounds), np.atleast_1d(float(lb)), np.atleast_1d(float(ub)))
+                for name, at, lb, ub in evaluators]
+    t = multi.objective.terminal
+    terminal = _evaluator(syms, compile_expr(t.text, scope, t.where) if t is not None
+                          else ca.SX(0.0))
+    sense = -1.0 if multi.objective.sense == "maximize" else 1.0
+    return models[0], join(nlps, links, terminal, sense)

@@ -1,0 +1,116 @@
+"""Multi-phase problems solved (issue 13): phases joined by linkages, the certificate per phase
+with the linkage multipliers as the costates' jumps."""
+from __future__ import annotations
+
+import math
+import textwrap
+
+import numpy as np
+import pytest
+
+import ocp
+
+G, R = 9.80665, 2.585999608433      # the brachistochrone's cycloid (problems/brachistochrone.yaml)
+
+
+def _cycloid_time_at_x(x: float) -> float:
+    """t at which the cycloid x = R (phi - sin phi), phi = sqrt(g/R) t, reaches x (bisection)."""
+    lo, hi = 0.0, math.pi
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if R * (mid - math.sin(mid)) < x else (lo, mid)
+    return 0.5 * (lo + hi) / math.sqrt(G / R)
+
+
+@pytest.fixture(scope="module")
+def two_phase(root):
+    return ocp.load_config(root / "configs/brachistochrone_two_phase.yaml").solve(quiet=True)
+
+
+def test_brachistochrone_in_two_phases_is_the_cycloid(two_phase):
+    """Split at x = 5 the brachistochrone keeps its optimum: tf = 1.801603122453 s (the
+    cycloid, analytic) to 1e-7, and the split time is the cycloid's time at x = 5,
+    t1 = phi1 / sqrt(g/R) with R (phi1 - sin phi1) = 5, to 1e-6."""
+    r = two_phase
+    assert r.status == "optimal" and len(r.phases) == 2
+    assert abs(r.cost - 1.801603122453) <= 1e-7 * 1.801603122453
+    upper, lower = r.phases
+    t1 = _cycloid_time_at_x(5.0)
+    assert abs(upper.tf - t1) < 1e-6 and abs(lower.trajectory.t[0] - upper.tf) < 1e-12
+    assert abs(upper.trajectory.x[0, -1] - 5.0) < 1e-9
+
+
+def test_every_phase_passes_its_pontryagin_checks(two_phase):
+    """Each phase's certificate passes, transversality included: at the interior boundary
+    lambda_upper(t1) = -nu (the continuity rows' multipliers) and H_upper(t1) = nu_t (the time
+    row's), which the single-phase conditions miss (without the linkage terms the upper
+    phase's transversality is 0.1 and its free-time condition 0.84)."""
+    for p in two_phase.phases:
+        assert all(c["pass"] for c in p.pmp.checks.values()), (p.problem, p.pmp.checks)
+
+
+def test_costates_are_continuous_and_equal_the_linkage_multipliers(two_phase):
+    """With the states continuous and no cost at t1, the costates are continuous across it,
+    and both one-sided values are the continuity rows' multipliers: a row reads
+    x_lower(t1) - x_upper(t1) = 0, so stationarity in x_upper(t1) gives lambda = -nu (to 1e-6
+    relative)."""
+    from ocp.output.serialise import summary
+    upper, lower = two_phase.phases
+    s = summary(two_phase)
+    lam_end, lam_start = upper.pmp.costates.lam[:, -1], lower.pmp.costates.lam[:, 0]
+    nu = np.array([s["linkages"][f"{x} upper->lower"]["multiplier"][0] for x in "xyv"])
+    scale = np.abs(lam_end).max()
+    assert np.abs(lam_end - lam_start).max() < 1e-6 * scale
+    assert np.abs(lam_end + nu).max() < 1e-6 * scale
+
+
+def test_a_jump_linkage(tmp_path):
+    """x' = u on [0, 1] and [1, 2], min int u^2, x(0) = 0, x(2) = 0, and x jumps by +1 at
+    t = 1 (continuity none, a linkage instead): the control must undo the jump, u = -1/2
+    throughout, J = 2 (1/2)^2 = 1/2 (analytic); the costate is continuous (lambda = -2u s = 1)
+    and the jump row's multiplier equals it."""
+    (tmp_path / "p.yaml").write_text(textwrap.dedent("""\
+        name: jump
+        states: {x: {}}
+        controls: {u: {}}
+        dynamics: {x: u}
+        phases:
+          before:
+            states: {x: {initial: 0}}
+            time: {final: 1}
+          after:
+            states: {x: {final: 0}}
+            time: {final: 2}
+        continuity: none
+        linkages: ["after.initial.x == before.final.x + 1"]
+        objective: {running: "u^2"}
+        """))
+    (tmp_path / "c.yaml").write_text("problem: p.yaml\ntranscription: {intervals: 10}\n")
+    r = ocp.load_config(tmp_path / "c.yaml").solve(quiet=True)
+    assert r.status == "optimal" and abs(r.cost - 0.5) < 1e-9
+    first, second = r.phases
+    assert abs(second.trajectory.x[0, 0] - first.trajectory.x[0, -1] - 1.0) < 1e-9
+    assert np.allclose(r.trajectory.u, -0.5, atol=1e-8)
+    for p in r.phases:
+        assert np.allclose(p.pmp.costates.lam, 1.0, atol=1e-6)
+        assert all(c["pass"] for c in p.pmp.checks.values()), p.pmp.checks
+
+
+def test_the_results_directory_of_a_multi_phase_solve(two_phase, tmp_path):
+    """solution.npz holds the whole horizon side by side (t, the states, the costates) and
+    each phase's arrays under phase/<name>/; summary.json the phases with their times and
+    certificates and the linkages; `ocp plot` draws it."""
+    from ocp.output.bundle import read_results
+    from ocp.output.plots import plot_results
+    from ocp.output.report import save
+    out = save(two_phase, tmp_path / "out")
+    s, a = read_results(out)
+    K = sum(p.trajectory.t.size for p in two_phase.phases)
+    assert a["t"].size == K and a["x"].size == K and a["costate/x"].size == K
+    assert a["phase/upper/t"][-1] == a["phase/lower/t"][0]
+    assert [p["name"] for p in s["phases"]] == ["upper", "lower"]
+    assert all(c["pass"] for p in s["phases"] for c in p["pmp"].values())
+    assert set(s["linkages"]) == {"time upper->lower", "x upper->lower", "y upper->lower",
+                                  "v upper->lower"}
+    names = {p.name for p in plot_results(out)}
+    assert {"states.png", "controls.png", "costates.png", "report.html"} <= names
