@@ -36,61 +36,23 @@ import os
 import secrets
 import shutil
 import stat
-import sys
 import tempfile
-import time
 from pathlib import Path
 
 import casadi as ca
 
 from ..signals import raising
+from .cache_store import (  # noqa: F401 (cache_dir, trusted_cache_dir: the module's API)
+    _Bad, _DIR, _FILE, _open_at, _open_cache, _proc_path, _remove, _remove_stale, _sha256_fd, _verify, _warn, cache_dir, trusted_cache_dir)
+from .compile_cost import (  # noqa: F401 (re-exported: ocp.nlp.codegen's API)
+    COMPILE_FIXED_S, COMPILE_S_PER_INSTRUCTION, COMPILE_BRANCH_COEFF, COMPILE_BRANCH_POWER, SAVING_S_PER_INSTRUCTION, ITERATIONS, FREE_COMPILE_S, REUSE, estimate_compile_s, estimate_saving_s, decide, auto_reason)
 
 FLAGS = ("-O1", "-fPIC", "-shared")
 """Compiler flags: -O1 compiles the large generated expressions several times faster than
 -O2/-O3 for the same evaluation speed on these straight-line codes."""
 
-# The cost model of ``codegen: auto`` (measured 2026-12-15 on the 2-core Intel Xeon build
-# machine, gcc 12.2 -O1, CasADi 3.8.2; models: the shipped hager, cart_pole, four_bar and
-# golf_swing configs and synthetic linear models x_i' = -x_i + u with 50, 100 and 300 states and
-# a dense 30-state one; see benchmarks/RESULTS.md, "codegen: auto"). Per model, with I the
-# total SX instructions of the four interval Functions and B the sum over them of
-# (input + output nonzeros) x work-vector size (each nonzero is a branch in the generated C,
-# and gcc's SSA updates cost per branch and live variable), gcc takes
-#     t = 0.08 s + 55 us * I + 1.1e-9 s * B**1.55
-# within a factor 1.5 from 0.09 s (hager) to 211 s and 3.5 GB (300 linear states, I = 43k,
-# where a linear-in-I model predicts 2 s). Compiled C saves 4.3 ns per instruction and
-# evaluation over CasADi's SX virtual machine (golf swing 4.3, four_bar 4.6, cart_pole 1.6,
-# linear 50 states 1.3), and a solve evaluates each interval Function about once per Ipopt
-# iteration (shipped configs: 11 to 180 iterations; ITERATIONS is the estimate).
-COMPILE_FIXED_S, COMPILE_S_PER_INSTRUCTION = 0.08, 55e-6
-COMPILE_BRANCH_COEFF, COMPILE_BRANCH_POWER = 1.1e-9, 1.55
-SAVING_S_PER_INSTRUCTION = 4.3e-9
-ITERATIONS = 100
-FREE_COMPILE_S = 5.0   # auto compiles whatever is estimated to take less than this
-REUSE = 3              # solves of one model that a cached library is expected to serve
-
-STALE_TMP_S = 3600.0   # .tmp-* build directories older than this are a killed build's
-_warned: set = set()
-
-
 class CodegenUnavailable(RuntimeError):
     """No working C compiler, or the compilation failed."""
-
-
-class _Bad(Exception):
-    """A cache entry that must not be loaded; ``ours``: we may delete it."""
-
-    def __init__(self, reason: str, ours: bool):
-        super().__init__(reason)
-        self.ours = ours
-
-
-def cache_dir() -> Path:
-    """Where compiled libraries are kept."""
-    if os.environ.get("OCP_CACHE_DIR"):
-        return Path(os.environ["OCP_CACHE_DIR"])
-    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
-    return Path(base) / "ocp"
 
 
 def compiler() -> str | None:
@@ -113,192 +75,6 @@ def model_hash(functions: list[ca.Function], salt: str = "") -> str:
         h.update(f.name().encode())
         h.update(f.serialize().encode())
     return h.hexdigest()
-
-
-def _warn(where: Path, reason: str) -> None:
-    if (str(where), reason) not in _warned:
-        _warned.add((str(where), reason))
-        print(f"ocp: warning: not using the codegen cache {where} ({reason}); compiling in a "
-              "private temporary directory instead", file=sys.stderr, flush=True)
-
-
-def _owned_problem(st: os.stat_result, kind: str) -> str | None:
-    """Why a file or directory with (l/f)stat ``st`` is not trustworthy, or None."""
-    want = stat.S_ISDIR if kind == "directory" else stat.S_ISREG
-    if stat.S_ISLNK(st.st_mode):
-        return "a symlink"
-    if not want(st.st_mode):
-        return f"not a {kind}"
-    if st.st_uid != os.getuid():
-        return f"owned by uid {st.st_uid}, not {os.getuid()}"
-    if st.st_mode & 0o022:
-        return f"writable by group or others (mode {stat.S_IMODE(st.st_mode):o})"
-    return None
-
-
-_DIR = os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW | os.O_CLOEXEC
-_FILE = os.O_RDONLY | os.O_NOFOLLOW | os.O_CLOEXEC | os.O_NONBLOCK   # a FIFO never blocks
-
-
-def _proc_path(fd: int) -> str | None:
-    """``/proc/self/fd/<fd>`` if it resolves through the descriptor (Linux), else None."""
-    path = f"/proc/self/fd/{fd}"
-    try:
-        a, b = os.stat(path), os.fstat(fd)
-    except OSError:
-        return None
-    return path if (a.st_dev, a.st_ino) == (b.st_dev, b.st_ino) else None
-
-
-def _open_cache() -> tuple[int | None, str | None]:
-    """The cache directory, created 0o700 when missing, opened once: (its descriptor, None),
-    or (None, why it is not trusted). Everything after this goes through the descriptor
-    (``dir_fd=``, ``/proc/self/fd/<fd>/...``), so renaming the path or any ancestor cannot
-    redirect us."""
-    d = cache_dir()
-    try:
-        try:
-            fd = os.open(d, _DIR)
-        except FileNotFoundError:
-            os.makedirs(d, mode=0o700, exist_ok=True)
-            fd = os.open(d, _DIR)
-    except OSError as exc:   # ELOOP or ENOTDIR (a symlink, a file), EACCES, ...
-        try:
-            problem = _owned_problem(os.lstat(d), "directory") or \
-                f"cannot open it: {exc.strerror or exc}"
-        except OSError:   # nothing there, and it cannot be made (under a file, say)
-            problem = f"cannot create it: {exc.strerror or exc}"
-        return None, problem
-    try:
-        problem = _owned_problem(os.fstat(fd), "directory")
-        if problem is None and _proc_path(fd) is None:
-            problem = "no /proc/self/fd to use it by descriptor"
-    except OSError as exc:
-        problem = f"cannot stat it: {exc.strerror or exc}"
-    if problem:
-        os.close(fd)
-        return None, problem
-    return fd, None
-
-
-def trusted_cache_dir() -> tuple[Path, str | None]:
-    """The cache directory (created 0o700 when missing) and why it is not trusted, or None."""
-    fd, problem = _open_cache()
-    if fd is not None:
-        os.close(fd)
-    return cache_dir(), problem
-
-
-def _open_at(dfd: int, name: str, kind: str) -> int:
-    """``name`` in the directory ``dfd`` opened without following a symlink and checked by
-    fstat (ours, a ``kind``, not group/other-writable); raises _Bad (``ours``: the thing is
-    ours, so a bad entry holding it may be deleted) or FileNotFoundError."""
-    try:
-        fd = os.open(name, _DIR if kind == "directory" else _FILE, dir_fd=dfd)
-    except FileNotFoundError:
-        raise
-    except OSError as exc:   # ELOOP (a symlink), ENOTDIR (a file), EACCES, ...
-        try:
-            st = os.lstat(name, dir_fd=dfd)
-        except FileNotFoundError:
-            raise
-        except OSError:
-            raise _Bad(f"{name}: {exc.strerror or exc}", False) from None
-        raise _Bad(f"{name}: {_owned_problem(st, kind) or exc.strerror or exc}",
-                   st.st_uid == os.getuid()) from None
-    try:
-        st = os.fstat(fd)
-        problem = _owned_problem(st, kind)
-    except OSError as exc:
-        st, problem = None, exc.strerror or str(exc)
-    if problem:
-        os.close(fd)
-        raise _Bad(f"{name}: {problem}", st is not None and st.st_uid == os.getuid())
-    return fd
-
-
-def _read_fd(fd: int, limit: int | None = None) -> bytes:
-    """The whole content of the open file ``fd`` (from offset 0), at most ``limit`` bytes."""
-    parts, offset = [], 0
-    while limit is None or offset < limit:
-        chunk = os.pread(fd, 1 << 20, offset)
-        if not chunk:
-            break
-        parts.append(chunk)
-        offset += len(chunk)
-    return b"".join(parts)
-
-
-def _sha256_fd(fd: int) -> str:
-    h, offset = hashlib.sha256(), 0
-    while chunk := os.pread(fd, 1 << 20, offset):
-        h.update(chunk)
-        offset += len(chunk)
-    return h.hexdigest()
-
-
-def _verify(dfd: int, name: str, key: str) -> tuple[int, str] | None:
-    """(an open descriptor of ``name/lib.so`` in the cache ``dfd``, its SHA-256) if the entry
-    is a verified build of ``key``; None if it is absent; raises _Bad otherwise. The library
-    is hashed through the descriptor returned, which is what gets loaded."""
-    try:
-        efd = _open_at(dfd, name, "directory")
-    except FileNotFoundError:
-        return None
-    except _Bad as bad:
-        raise _Bad(str(bad).split(": ", 1)[-1], bad.ours) from None
-    so, ok = None, False
-    try:
-        try:
-            so = _open_at(efd, "lib.so", "regular file")
-            mfd = _open_at(efd, "manifest.json", "regular file")
-        except FileNotFoundError as exc:
-            raise _Bad(f"{Path(exc.filename or 'lib.so').name}: missing", True) from None
-        try:
-            meta = json.loads(_read_fd(mfd, 1 << 16))
-            want_key, want_sha = meta["key"], meta["sha256"]
-        except (OSError, ValueError, KeyError, TypeError):
-            raise _Bad("manifest.json: unreadable", True) from None
-        finally:
-            os.close(mfd)
-        if want_key != key:
-            raise _Bad("manifest.json: built for another model", True)
-        sha = _sha256_fd(so)
-        if sha != want_sha:
-            raise _Bad("lib.so: SHA-256 differs from the manifest's", True)
-        ok = True
-        return so, sha
-    except OSError as exc:   # a read error, or the entry going away under us: rebuild
-        raise _Bad(exc.strerror or str(exc), True) from None
-    finally:
-        os.close(efd)
-        if so is not None and not ok:
-            os.close(so)
-
-
-def _remove(dfd: int, name: str) -> None:
-    """Delete ``name`` in the directory ``dfd``: a file, a symlink (not its target) or a
-    directory tree (never following a symlink); errors (it vanished, ...) are ignored."""
-    try:
-        st = os.lstat(name, dir_fd=dfd)
-        if not stat.S_ISDIR(st.st_mode):
-            os.unlink(name, dir_fd=dfd)
-            return
-        fd = os.open(name, _DIR, dir_fd=dfd)
-    except OSError:
-        return
-    try:
-        if os.path.samestat(os.fstat(fd), st):
-            for child in os.listdir(fd):
-                _remove(fd, child)
-    except OSError:
-        pass
-    finally:
-        os.close(fd)
-    try:
-        os.rmdir(name, dir_fd=dfd)
-    except OSError:
-        pass
 
 
 _kept: dict[str, int] = {}
@@ -460,20 +236,6 @@ def _build_private(functions: list, names, cc: str, key: str) -> list[ca.Functio
         shutil.rmtree(tmp, ignore_errors=True)
 
 
-def _remove_stale(dfd: int) -> None:
-    """Delete our ``.tmp-*`` build directories older than STALE_TMP_S (a killed build's)."""
-    now = time.time()
-    for name in os.listdir(dfd):
-        if not name.startswith(".tmp-"):
-            continue
-        try:
-            st = os.lstat(name, dir_fd=dfd)
-        except OSError:
-            continue
-        if st.st_uid == os.getuid() and now - st.st_mtime > STALE_TMP_S:
-            _remove(dfd, name)
-
-
 def _build(functions: list, cc: str, bfd: int, where: str, key: str) -> tuple[int, str]:
     """Generate and compile ``lib.so`` with its ``manifest.json`` in the directory open as
     ``bfd`` (``where``: a path to it, ``/proc/self/fd/<bfd>`` on Linux); (an open descriptor
@@ -539,38 +301,3 @@ def _kill_group(proc) -> None:
             proc.wait(wait)
         except subprocess.TimeoutExpired:
             pass
-
-
-def estimate_compile_s(instructions: int, branch_work: float) -> float:
-    """gcc -O1 seconds for code of ``instructions`` SX instructions and ``branch_work``
-    (sum of (input + output nonzeros) x work size), by the measured model above."""
-    return (COMPILE_FIXED_S + COMPILE_S_PER_INSTRUCTION * instructions
-            + COMPILE_BRANCH_COEFF * branch_work ** COMPILE_BRANCH_POWER)
-
-
-def estimate_saving_s(instructions: int, evaluations: float) -> float:
-    """Seconds compiled C saves over SX for ``evaluations`` calls of all the Functions."""
-    return SAVING_S_PER_INSTRUCTION * instructions * evaluations
-
-
-def decide(compile_s: float, saving_s: float) -> str | None:
-    """None to compile, else why not ("auto: compile ~89 s > saving ~0.9 s x 3 solves").
-    The library is cached per model, so it serves every later solve of the model on any
-    mesh: a compile repaid within REUSE solves is worth it (the golf swing: ~12 s against
-    ~6.7 s saved per solve)."""
-    if compile_s <= FREE_COMPILE_S or compile_s <= REUSE * saving_s:
-        return None
-    return (f"auto: compile ~{_secs(compile_s)} s > saving ~{_secs(saving_s)} s "
-            f"x {REUSE} solves")
-
-
-def auto_reason(functions: list[ca.Function], intervals: int) -> str | None:
-    """decide() for the SX ``functions``, each evaluated ``intervals`` times per iteration."""
-    instructions = sum(f.n_instructions() for f in functions)
-    branch_work = sum((f.nnz_in() + f.nnz_out()) * f.sz_w() for f in functions)
-    return decide(estimate_compile_s(instructions, branch_work),
-                  estimate_saving_s(instructions, intervals * ITERATIONS))
-
-
-def _secs(x: float) -> str:
-    return f"{x:.0f}" if x >= 10 else f"{x:.1f}" if x >= 0.1 else f"{x:.2g}"
