@@ -5,9 +5,6 @@
 # sized to the phase's length (burn1 ~2.23 TU, coast ~7.38 TU, burn2 ~1.27 TU):
 # 0.3994878362 in 24 Ipopt iterations; the mesh limit, 0.39948783 (Radau 80 x 4 0.3994878273,
 # Hermite-Simpson 80 0.3994878243), is 3.1e-5 below dymos's rounded 0.3995.
-# derivatives: graph because the default interval derivatives key each phase's interval
-# Function by its name, "interval" for every phase, so every phase gets the last phase's
-# derivatives: here (a coast without accel and u1) the assembly fails with a shape mismatch.
 problem: ../problems/finite_burn_orbit_raise.yaml
 transcription:
   method: radau
@@ -16,8 +13,6 @@ transcription:
   phases:
     coast: {intervals: 30}
     burn2: {intervals: 10}
-solver:
-  derivatives: graph
 output: results/finite_burn_orbit_raise
 expect:
   cost: 0.3995

@@ -132,15 +132,11 @@ def test_pontryagin_checks_per_phase(raise_):
     assert abs(_lam(phases["burn2"], "accel")[-1]) < 1e-6
 
 
-@pytest.mark.xfail(strict=True, reason="ocp bug: ocp/nlp/assembly.py keys each phase's interval "
-                   "derivatives by the interval Function's name, 'interval' in every phase "
-                   "(ocp/transcription/direct.py), so every phase gets the last phase's")
 def test_interval_derivatives_use_each_phase_own_dynamics(tmp_path):
     """x' = u on [0, 1], x' = 2u on [1, 2], x(0) = 0, x(2) = 1, min int u^2: u = 1/5 then 2/5,
-    J = 1/5 (analytic, Lagrange: u_b = 2 u_a, u_a + 2 u_b = 1). The default interval
-    derivatives give 1/8 (x' = 2u in both phases) with phase a's defect 2.5e-2; derivatives:
-    graph gives 1/5. This is why configs/finite_burn_orbit_raise.yaml sets derivatives: graph
-    (its coast, without accel and u1, makes the assembly raise a shape mismatch)."""
+    J = 1/5 (analytic, Lagrange: u_b = 2 u_a, u_a + 2 u_b = 1), with the default interval
+    derivatives: each phase's own (they were keyed by the interval Function's name, the same
+    in every phase, so both phases got x' = 2u: J = 1/8 with phase a's defect 2.5e-2)."""
     (tmp_path / "p.yaml").write_text(textwrap.dedent("""\
         name: two_plants
         states: {x: {}}

@@ -27,37 +27,12 @@ class Trajectory:
 
 
 def extract(nlp: NLP, w: np.ndarray) -> Trajectory:
-    """Read states and controls at the nodes and at every stage through the index map."""
-    m, sc, idx = nlp.dae.model, nlp.scheme, nlp.w_index
-    N, s = nlp.N, sc.stages
-    t, tf = nlp.times(w)
-    h = np.diff(t)
-    t_stage = t[:-1][None, :] + sc.c[:, None] * h[None, :]
-    x = w[idx["x"]]
-    X = np.empty((m.nx, s, N))
-    U = np.empty((m.nu, s, N))
-    interior = list(sc.interior)
-    pc = nlp.controls == "piecewise-constant"
-    for j in range(s):
-        if pc:  # one control per interval, held at every stage
-            U[:, j] = w[idx["u"]]
-            X[:, j] = (x[:, :-1] if sc.c[j] == 0.0 else x[:, 1:] if sc.c[j] == 1.0
-                       else w[idx["X_int"][:, interior.index(j), :]])
-        elif sc.c[j] == 0.0:
-            X[:, j], U[:, j] = x[:, :-1], w[idx["u"]][:, :-1]
-        elif sc.c[j] == 1.0:
-            X[:, j] = x[:, 1:]
-            U[:, j] = w[idx["u"]][:, 1:] if sc.starts_at_node else w[idx["u"]]
-        else:
-            k = interior.index(j)
-            X[:, j], U[:, j] = w[idx["X_int"][:, k, :]], w[idx["U_int"][:, k, :]]
-    if pc:  # node k carries the control of [t_k, t_k+1); the last node repeats the last one
-        u = np.hstack([w[idx["u"]], w[idx["u"]][:, -1:]])
-    elif sc.starts_at_node:
-        u = w[idx["u"]]
-    else:  # Radau: no control at t0; hold the first stage's control
-        u = np.hstack([U[:, 0, :1], w[idx["u"]]])
-    return Trajectory(t, x, u, t_stage, X, U, tf, h)
+    """States and controls at the nodes and at every stage, read through the layout."""
+    lay = nlp.layout
+    t, tf = lay.times(w)
+    X, U = lay.stage_values(w)
+    return Trajectory(t, w[lay.x], lay.node_control_values(w, U), lay.stage_times(t), X, U,
+                      tf, np.diff(t))
 
 
 def _eval(fn, *cols) -> np.ndarray:

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from ..transcription.direct import NLP, interval_inputs
+from ..transcription.direct import NLP
 
 
 @dataclass(frozen=True)
@@ -37,13 +37,16 @@ class Costates:
 
 
 def _sides_function(nlp: NLP) -> ca.Function:
+    """(interval inputs by name, mu, pi, kappa) -> (dL_k/dx_k, dL_k/dx_k+1)."""
     I = nlp.functions["interval"]
-    ins = I.mx_in()
-    D, P, Inv, Q = I.call(ins)
+    ins = {n: ca.MX.sym(n, I.sparsity_in(n)) for n in I.name_in()}
+    out = I.call(ins)
+    D, P, Inv, Q = out["defect"], out["path"], out["inv"], out["quad"]
     mu, pi, ka = (ca.MX.sym(n, e.shape[0]) for n, e in (("mu", D), ("pi", P), ("ka", Inv)))
     Lk = nlp.dae.model.sense * Q + ca.dot(mu, D) + ca.dot(pi, P) + ca.dot(ka, Inv)
-    return ca.Function("sides", ins + [mu, pi, ka],
-                       [ca.gradient(Lk, ins[0]), ca.gradient(Lk, ins[4])])
+    return ca.Function("sides", [*ins.values(), mu, pi, ka],
+                       [ca.gradient(Lk, ins["xk"]), ca.gradient(Lk, ins["xk1"])],
+                       [*ins, "mu", "pi", "ka"], ["start", "end"])
 
 
 def estimate_costates(nlp: NLP, w: np.ndarray, lam_g: np.ndarray) -> Costates:
@@ -54,11 +57,12 @@ def estimate_costates(nlp: NLP, w: np.ndarray, lam_g: np.ndarray) -> Costates:
         ix = gi[key]
         return lam_g[ix].reshape(-1, N, order="F") if ix.size else np.zeros((0, N))
 
-    args = interval_inputs(nlp, w) + [mult("defect"), mult("path"), mult("inv")]
+    args = {**nlp.layout.interval_inputs(w), "mu": mult("defect"), "pi": mult("path"),
+            "ka": mult("inv")}
     sides = _sides_function(nlp).map(N)
-    start, end = (np.array(a) for a in sides(*args))
-    right, left = start, -end
+    out = sides(**args)
+    right, left = np.array(out["start"]), -np.array(out["end"])
     # the invariants enforced at x_{k+1} add an impulse Jc^T kappa to lambda^- there
-    smooth = -np.array(sides(*args[:-1], np.zeros_like(args[-1]))[1])
+    smooth = -np.array(sides(**{**args, "ka": np.zeros_like(args["ka"])})["end"])
     lam = np.hstack([right[:, :1], 0.5 * (right[:, 1:] + left[:, :-1]), left[:, -1:]])
     return Costates(nlp.times(w)[0], lam, left, right, smooth)

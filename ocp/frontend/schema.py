@@ -40,9 +40,25 @@ def _variable(control: bool) -> dict:
                              "unit": {"type": "string"}, "description": {"type": "string"}})
 
 
+def _nullable(schema):
+    """``schema`` where a phase block may also write ``null`` (removing what it inherits),
+    at every level of its mappings."""
+    if not isinstance(schema, dict):
+        return schema
+    out = dict(schema)
+    if isinstance(out.get("properties"), dict):
+        out["properties"] = {k: _nullable(v) for k, v in out["properties"].items()}
+    if isinstance(out.get("additionalProperties"), dict):
+        out["additionalProperties"] = _nullable(out["additionalProperties"])
+    for key in ("anyOf", "oneOf"):
+        if key in out:
+            out[key] = [_nullable(v) for v in out[key]]
+    return {"anyOf": [out, {"type": "null"}]}
+
+
 def _phase_props(props: dict) -> dict:
     """``phases`` (a mapping or a list of phase blocks), ``linkages``, ``continuity``."""
-    own = {k: props[k] for k in P.PHASE_KEYS if k != "objective"}
+    own = {k: _nullable(props[k]) for k in P.PHASE_KEYS if k not in ("objective", "time")}
     own["time"] = {**props["time"], "required": ["final"]}
     own["objective"] = _obj(P.PHASE_OBJECTIVE_KEYS, props={"terminal": EXPR, "running": EXPR})
     block = _obj(P.PHASE_KEYS, props=own, doc="a phase: its keys merged over the top level's")

@@ -40,11 +40,10 @@ NAMES = ("interval_value", "interval_jacobian", "interval_gradient", "interval_h
 def interval_derivatives(interval: ca.Function) -> IntervalDerivatives:
     """Value, Jacobian and Hessian Functions of the transcription's interval Function
     (outputs defect, path, inv, quad) as Functions of its stacked inputs."""
-    args = [ca.SX.sym(interval.name_in(i), interval.sparsity_in(i))
-            for i in range(interval.n_in())]
-    z = ca.vertcat(*[ca.vec(a) for a in args])
-    defect, path, inv, quad = interval.call(args)
-    G = ca.vertcat(defect, path, inv)
+    args = {n: ca.SX.sym(n, interval.sparsity_in(n)) for n in interval.name_in()}
+    z = ca.vertcat(*[ca.vec(a) for a in args.values()])   # in the Function's input order
+    out = interval.call(args)
+    G, quad = ca.vertcat(out["defect"], out["path"], out["inv"]), out["quad"]
     mu, sigma = ca.SX.sym("mu", G.numel()), ca.SX.sym("sigma")
     Hl, _ = ca.hessian(sigma * quad + ca.dot(mu, G), z)
     return IntervalDerivatives(
@@ -59,20 +58,22 @@ def _blockdiag(block_out: ca.MX, sp: ca.Sparsity, N: int) -> ca.MX:
     return ca.MX(ca.diagcat(*[sp] * N), ca.vec(block_out.nz[:]))
 
 
-def assemble(w: ca.MX, segments: list, derivatives: dict, terminal: ca.MX,
+def assemble(w: ca.MX, segments: list, derivatives: list, terminal: ca.MX,
              sense: float) -> tuple[dict, dict]:
     """The NLP dict {x, f, g} and nlpsol's grad_f / jac_g / hess_lag Functions.
 
     ``segments``: the constraints in order, each an MX of w (boundary rows: differentiated by
     CasADi) or :class:`Intervals` (rows from a mapped interval Function, differentiated by its
-    IntervalDerivatives in ``derivatives``, keyed by the interval Function's name); a phase
+    IntervalDerivatives: ``derivatives`` holds one per Intervals segment, in order); a phase
     contributes [its head, its intervals, its tail], a multi-phase NLP one triple per phase
     and its linkages. ``terminal``: the Mayer terms (unsigned), f = sense (terminal + the
     intervals' quadratures)."""
     g_parts, jac_parts, H_int, quad, grad_q = [], [], 0, 0, 0
     lam_f = ca.MX.sym("lam_f")
     rows = sum(int(seg.shape[0]) if isinstance(seg, ca.MX) else
-               seg.N * derivatives[seg.interval.name()].value.size1_out(0) for seg in segments)
+               seg.N * seg.interval.nnz_out("defect") + seg.N * seg.interval.nnz_out("path")
+               + seg.N * seg.interval.nnz_out("inv") for seg in segments)
+    blocks = iter(derivatives)
     lam_g = ca.MX.sym("lam_g", rows)
     boundary, off = sense * lam_f * terminal, 0
     for seg in segments:
@@ -84,7 +85,7 @@ def assemble(w: ca.MX, segments: list, derivatives: dict, terminal: ca.MX,
                 boundary = boundary + ca.dot(lam_g[off:off + n], seg)
             off += n
             continue
-        fns, N = derivatives[seg.interval.name()], seg.N
+        fns, N = next(blocks), seg.N
         Z = ca.vertcat(*[ca.repmat(a, 1, N) if a.shape[1] == 1 and N > 1 else a
                          for a in seg.args])
         nz = Z.shape[0]
@@ -135,13 +136,13 @@ def nlp_functions(nlp, derivatives: str = "interval", codegen: str = "auto",
     start = time.perf_counter()
     p = nlp.parts
     blocks = [seg for seg in p["segments"] if isinstance(seg, Intervals)]
-    derivatives, hows = {}, []
-    for block in blocks:   # one interval Function per phase
+    derivatives, hows = [], []
+    for block in blocks:   # one interval Function per phase, each with its own derivatives
         fns, how = _derivatives(block, codegen, log)
-        derivatives[block.interval.name()] = fns
+        derivatives.append(fns)
         hows.append(how)
     info = {"derivatives": "interval", "codegen": hows[0] if len(set(hows)) == 1 else
-            "; ".join(f"{b.interval.name()}: {h}" for b, h in zip(blocks, hows)),
+            "; ".join(f"phase {i + 1}: {h}" for i, h in enumerate(hows)),
             "codegen_time_s": time.perf_counter() - start}
     problem, options = assemble(p["w"], p["segments"], derivatives, p["terminal"], p["sense"])
     return problem, options, info

@@ -63,7 +63,7 @@ def summary(result: Result) -> dict:
         g = np.array(ca.Function("g", [nlp.problem["x"]], [nlp.problem["g"]])(result.w)).ravel()
         out["linkages"] = {name: {"value": g[ix].tolist(), "multiplier":
                                   result.lam_g[ix].tolist()}
-                           for name, ix in nlp.g_index["linkages"].items()}
+                           for name, ix in nlp.linkages.items()}
     elif result.compiled.nlp.dae.nc:
         out["holonomic"] = {
             "constraints": list(result.compiled.model.mech.constraint_names),

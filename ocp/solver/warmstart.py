@@ -30,27 +30,24 @@ class WarmStart:
 def interpolate_onto(nlp, w0: np.ndarray, t: np.ndarray, x: np.ndarray,
                      u: np.ndarray) -> np.ndarray:
     """``w0`` with its states and controls replaced by (t, x, u) interpolated in time onto
-    the nodes, stages and control points of ``nlp`` (node times taken at w0)."""
+    the nodes, stages and control points of ``nlp`` (node times taken at w0; positions and
+    times from its layout)."""
     w0 = w0.copy()
-    m, idx = nlp.dae.model, nlp.w_index
-    t_new, _ = nlp.times(w0)
-    h = np.diff(t_new)
+    m, lay = nlp.dae.model, nlp.layout
+    t_new, _ = lay.times(w0)
+    ts = lay.stage_times(t_new)[list(lay.interior)]
+    tu = lay.control_times(t_new)
     for i in range(m.nx):
-        w0[idx["x"][i]] = np.interp(t_new, t, x[i])
-        if idx["X_int"].size:
-            ts = t_new[:-1][None, :] + nlp.scheme.c[nlp.scheme.interior][:, None] * h[None, :]
-            w0[idx["X_int"][i]] = np.interp(ts, t, x[i])
-    lob = nlp.scheme.starts_at_node and nlp.controls == "node"
-    tu = t_new if lob else 0.5 * (t_new[:-1] + t_new[1:]) if nlp.controls == \
-        "piecewise-constant" else t_new[1:]
+        w0[lay.x[i]] = np.interp(t_new, t, x[i])
+        if lay.X_int.size:
+            w0[lay.X_int[i]] = np.interp(ts, t, x[i])
     for i in range(m.nu):
-        w0[idx["u"][i]] = np.interp(tu, t, u[i])
-        if idx["U_int"].size:
-            ts = t_new[:-1][None, :] + nlp.scheme.c[nlp.scheme.interior][:, None] * h[None, :]
-            w0[idx["U_int"][i]] = np.interp(ts, t, u[i])
+        w0[lay.u[i]] = np.interp(tu, t, u[i])
+        if lay.U_int.size:
+            w0[lay.U_int[i]] = np.interp(ts, t, u[i])
     if nlp.dae.nc:
-        for key in ("x", "X_int"):
-            ix = idx[key].reshape(m.nx, -1)
+        for ix in (lay.x, lay.X_int):
+            ix = ix.reshape(m.nx, -1)
             if ix.size:
                 w0[ix] = project_onto_invariants(nlp.dae, w0[ix])
     return np.clip(w0, nlp.lbx, nlp.ubx)

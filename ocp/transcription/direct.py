@@ -23,41 +23,49 @@ import numpy as np
 
 from .collocation import Scheme
 from ..dae.index1 import DAE, project_onto_invariants
-from .layout import Intervals
+from .layout import Intervals, PhaseLayout
 
 
 @dataclass(frozen=True)
 class NLP:
-    """The transcribed problem: CasADi NLP dict, bounds, guess, and the explicit index map."""
+    """The transcribed problem: CasADi NLP dict, bounds, guess, and its layout (one phase).
+    A multi-phase NLP (ocp.transcription.phases) has no layout of its own: ``phases`` holds
+    one single-phase view per phase, and ``linkages`` the rows joining them."""
     problem: dict
     lbx: np.ndarray
     ubx: np.ndarray
     lbg: np.ndarray
     ubg: np.ndarray
     w0: np.ndarray
-    w_index: dict
-    g_index: dict
-    E: np.ndarray            # node times t = t0 + E d: d = (tf - t0,) or the phase durations
+    layout: PhaseLayout | None
     scheme: Scheme
     dae: DAE
     functions: dict = field(repr=False)
     controls: str = "node"   # "node" | "piecewise-constant"
     parts: dict = field(default_factory=dict, repr=False)   # w, segments, terminal, sense
-    phases: tuple = ()       # a multi-phase NLP: one single-phase view per phase (.phases)
+    phases: tuple = ()       # a multi-phase NLP: one single-phase view per phase
     name: str = ""           # a phase view: the phase's name
+    linkages: dict = field(default_factory=dict)   # multi-phase: row name -> positions in g
 
     @property
     def N(self) -> int:
-        return self.E.shape[0] - 1
+        return self.layout.N
+
+    @property
+    def E(self) -> np.ndarray:
+        return self.layout.E
+
+    @property
+    def w_index(self) -> dict:
+        return self.layout.w_index
+
+    @property
+    def g_index(self) -> dict:
+        return self.layout.g
 
     def times(self, w: np.ndarray) -> tuple[np.ndarray, float]:
         """Node times and final time at a decision vector w."""
-        m = self.dae.model
-        tf = float(w[self.w_index["tf"][0]]) if m.free_tf else m.tf_value
-        it0 = self.w_index.get("t0", np.zeros(0, int))
-        t0 = float(w[it0[0]]) if it0.size else m.t0
-        d = w[self.w_index["durations"]] if self.w_index["durations"].size else [tf - t0]
-        return t0 + self.E @ np.asarray(d, dtype=float), tf
+        return self.layout.times(w)
 
 
 def _functions(dae: DAE):
@@ -225,10 +233,12 @@ def transcribe(dae: DAE, sc: Scheme, N: int, controls: str = "node",
     t_nodes_mx = (t0 + ca.mtimes(ca.DM(E), d)).T                   # 1 x (N + 1)
     Xint = Z[rows["X_int"], :]
     Uint = Z[rows["U_int"], :]
-    args = [x_nodes[:, :N], uk, Xint, Uint, x_nodes[:, 1:], uk1, Z[rows["slack"], :],
-            t_nodes_mx[:, :N], t_nodes_mx[:, 1:] - t_nodes_mx[:, :N], tf]
-    out = interval.map(N)(*args)
-    defect, path, inv, quad = out
+    named = {"xk": x_nodes[:, :N], "uk": uk, "X_int": Xint, "U_int": Uint,
+             "xk1": x_nodes[:, 1:], "uk1": uk1, "slack": Z[rows["slack"], :],
+             "tk": t_nodes_mx[:, :N], "h": t_nodes_mx[:, 1:] - t_nodes_mx[:, :N], "tf": tf}
+    args = [named[n] for n in interval.name_in()]   # the interval Function's input order
+    out = interval.map(N).call(named)
+    defect, path, inv, quad = out["defect"], out["path"], out["inv"], out["quad"]
 
     # node 0: path constraints (state-only ones for Radau) and invariants -------------------
     x0 = x_nodes[:, 0]
@@ -252,7 +262,7 @@ def transcribe(dae: DAE, sc: Scheme, N: int, controls: str = "node",
 
     # constraint index map -------------------------------------------------------------------
     n0 = n_path0 + (2 * nc if nc else 0)
-    nd, npath, ninv = interval.size1_out(0), interval.size1_out(1), interval.size1_out(2)
+    nd, npath, ninv = (interval.size1_out(n) for n in ("defect", "path", "inv"))
     nG = nd + npath + ninv
     Gi = (n0 + np.arange(N * nG)).reshape(nG, N, order="F")
     gidx = {
@@ -321,20 +331,8 @@ def transcribe(dae: DAE, sc: Scheme, N: int, controls: str = "node",
                 w0[ix] = project_onto_invariants(dae, w0[ix])
     w0 = np.clip(w0, lbx, ubx)
 
-    return NLP({"x": w, "f": J, "g": g}, lbx, ubx, lbg, ubg, w0, idx, gidx, E, sc, dae,
+    layout = PhaseLayout(idx["x"], idx["u"], idx["X_int"], idx["U_int"], idx["slack"],
+                         idx["tf"], idx["t0"], idx["durations"], gidx, E, np.asarray(sc.c),
+                         tuple(sc.interior), controls, sc.starts_at_node, m.t0, m.tf_value)
+    return NLP({"x": w, "f": J, "g": g}, lbx, ubx, lbg, ubg, w0, layout, sc, dae,
                {**fns, "interval": interval}, controls, parts)
-
-
-def interval_inputs(nlp: NLP, w: np.ndarray) -> list:
-    """Numeric inputs of the mapped interval Function at a decision vector w (index map)."""
-    idx, N = nlp.w_index, nlp.N
-
-    def block(key):
-        return w[idx[key]].reshape(-1, N, order="F") if idx[key].size else np.zeros((0, N))
-
-    x, u = w[idx["x"]], w[idx["u"]]
-    lob = nlp.scheme.starts_at_node and nlp.controls == "node"
-    t, tf = nlp.times(w)
-    return [x[:, :N], u[:, :N] if lob else np.zeros((0, N)), block("X_int"), block("U_int"),
-            x[:, 1:], u[:, 1:] if lob else u, block("slack"), t[:-1].reshape(1, -1),
-            np.diff(t).reshape(1, -1), tf]

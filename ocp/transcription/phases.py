@@ -42,18 +42,13 @@ class Linkage:
     ub: np.ndarray
 
 
-def _shift(index: dict, offset: int) -> dict:
-    return {k: v + offset for k, v in index.items()}
-
-
 def view(nlp: NLP, phase: NLP, w_offset: int, g_offset: int, name: str) -> NLP:
     """Phase ``phase`` of the joined ``nlp`` as a single-phase NLP: its own model, scheme,
     functions and mesh, its index maps shifted into the joined w and g, and the joined
     problem, bounds and guess (so residuals and multipliers are read in place)."""
     return dataclasses.replace(
         phase, problem=nlp.problem, lbx=nlp.lbx, ubx=nlp.ubx, lbg=nlp.lbg, ubg=nlp.ubg,
-        w0=nlp.w0, w_index=_shift(phase.w_index, w_offset),
-        g_index=_shift(phase.g_index, g_offset), parts={}, name=name)
+        w0=nlp.w0, layout=phase.layout.shifted(w_offset, g_offset), parts={}, name=name)
 
 
 def join(phases: list[tuple[str, NLP]], links, terminal, sense: float) -> NLP:
@@ -110,9 +105,9 @@ def join(phases: list[tuple[str, NLP]], links, terminal, sense: float) -> NLP:
                  np.concatenate([p.ubx for _, p in phases]),
                  np.concatenate(lbg), np.concatenate(ubg),
                  np.concatenate([p.w0 for _, p in phases]),
-                 {}, {"linkages": link_index}, first.E, first.scheme, first.dae, {},
-                 first.controls,
-                 {"w": W, "segments": segments, "terminal": total_terminal, "sense": sense})
+                 None, first.scheme, first.dae, {}, first.controls,
+                 {"w": W, "segments": segments, "terminal": total_terminal, "sense": sense},
+                 linkages=link_index)
     # d/dw of s Phi + nu_link . g_link: the boundary terms each phase's transversality and
     # free-time conditions gain from the other phases (the costate jumps)
     lam = ca.MX.sym("lam_g", joined.lbg.size)
