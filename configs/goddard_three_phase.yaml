@@ -6,13 +6,8 @@
 # every collocation point, so T needs a value at each: piecewise-constant would over-determine it):
 # 18550.87186382 in 18 Ipopt iterations (rel. error ~2e-14); t1 = 13.7512702, t2 = 21.9873626.
 # Radau 3 / 10 intervals: rel. error 1.2e-8; Hermite-Simpson 40 intervals: 5.7e-9.
-# derivatives: graph because at commit 9e9b564 the interval assembly keys each phase's derivative
-# Functions by the interval Function's name, "interval" in every phase (ocp/nlp/assembly.py), so
-# phases of different shapes fail and phases of equal shape get the last phase's derivatives;
-# with that fixed, `interval` gives the same solution (18 iterations).
 problem: ../problems/goddard_three_phase.yaml
 transcription: {method: radau, degree: 5, intervals: 10, controls: node}
-solver: {derivatives: graph}
 output: results/goddard_three_phase
 expect:
   cost: 18550.8718638

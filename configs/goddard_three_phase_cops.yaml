@@ -6,10 +6,8 @@
 # singular, 30 in coast, where lam_h changes on the drag's time scale 1/(Hc v) ~ 0.015 at its
 # start (with 10 the costate-equation check reads 2.4e-2 there; with 30, 3e-3).
 # Phase ends t1 = 0.0235097, t2 = 0.0726707, tf = 0.19886; ~58 Ipopt iterations.
-# derivatives: graph, as in configs/goddard_three_phase.yaml (interval assembly keys collide).
 problem: ../problems/goddard_three_phase_cops.yaml
 transcription: {method: radau, degree: 5, intervals: 10, controls: node, phases: {coast: {intervals: 30}}}
-solver: {derivatives: graph}
 output: results/goddard_three_phase_cops
 expect:
   cost: 1.01283

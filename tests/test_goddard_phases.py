@@ -95,13 +95,13 @@ def test_yapss_phase_times_are_betts(yapss):
 def test_yapss_pontryagin_per_phase(yapss):
     """Boost and coast (T fixed, no control): every check passes (H constant and = 0 with the
     free end times, costate equation, transversality with the linkage multipliers). Singular
-    phase: all pass but `minimum_condition` (see the xfail below); the singular conditions are
-    checked directly instead: S ~ 0 (< 1e-8 of its terms) and T = the singular feedback law
+    phase: every check passes too (the minimum condition: the next test); the singular
+    conditions are checked directly as well: S ~ 0 (< 1e-8 of its terms) and T = the singular feedback law
     (Bryson & Ho 1975 Sec. 8.3; Betts eq. 10.369) to 1e-6 of the thrust range."""
     boost, singular, coast = yapss.phases
     for p in (boost, coast):
         assert all(c["pass"] for c in p.pmp.checks.values()), (p.problem, p.pmp.checks)
-    checks = {k: c for k, c in singular.pmp.checks.items() if k != "minimum_condition"}
+    checks = singular.pmp.checks
     assert all(c["pass"] for c in checks.values()), checks
     _singular_phase_checks(singular, _yapss_law, 0.01 * TM, 0.99 * TM, 1e-8)
 
@@ -116,11 +116,10 @@ def test_yapss_singular_law_is_betts_formula(yapss):
     assert np.abs(betts - _yapss_law(h, v, m)).max() < 1e-6 * TM
 
 
-@pytest.mark.xfail(reason="ocp's minimum_condition judges |S| against 1e-3 max|S| over the "
-                          "phase itself; on a wholly singular phase that is noise, so bangs "
-                          "are predicted at every node (S is 1e-11 of its terms)")
 def test_yapss_singular_phase_minimum_condition(yapss):
-    """Expected to pass once the minimum condition scales S by the size of its terms."""
+    """The minimum condition holds on the wholly singular phase: S is judged against the size
+    of its terms (S ~ 1e-11 of them here), not against its own largest value on the phase,
+    which is rounding noise and used to predict a bang at every node."""
     assert yapss.phases[1].pmp.checks["minimum_condition"]["pass"]
 
 
@@ -144,7 +143,7 @@ def test_cops_pontryagin_per_phase(cops):
     boost, singular, coast = cops.phases
     for p in (boost, coast):
         assert all(c["pass"] for c in p.pmp.checks.values()), (p.problem, p.pmp.checks)
-    checks = {k: c for k, c in singular.pmp.checks.items() if k != "minimum_condition"}
+    checks = singular.pmp.checks
     assert all(c["pass"] for c in checks.values()), checks
     _singular_phase_checks(singular, _cops_law, 0.0, TMAX, 1e-4)
 

@@ -102,7 +102,10 @@ def pmp_checks(nlp: NLP, ham: Hamiltonian, tr, cs: Costates, w, lam_g, lam_x) ->
         out["stationarity"] = _check((np.abs(HuP) / size)[conv].max(), 1e-2)
     # minimum condition, coordinate-wise over the box
     ustar = U.copy()
-    eps = 1e-3 * np.abs(HuP).max() if m.nu else 0.0
+    # sigma is "clearly signed" against the size of its terms, not only its own largest value:
+    # on a phase that is singular throughout, max |sigma| is rounding noise (1e-11 of its
+    # terms on the three-phase Goddard's singular phase) and would call every node bang
+    eps = 1e-3 * max(np.abs(HuP).max(), 1e-3 * sizeP.max()) if m.nu else 0.0
     for i in range(m.nu):
         if ham.affine[i]:   # bang where sigma is clearly signed, free where sigma ~ 0
             s = HuP[i]
