@@ -111,6 +111,81 @@ def test_the_results_directory_of_a_multi_phase_solve(two_phase, tmp_path):
     assert [p["name"] for p in s["phases"]] == ["upper", "lower"]
     assert all(c["pass"] for p in s["phases"] for c in p["pmp"].values())
     assert set(s["linkages"]) == {"time upper->lower", "x upper->lower", "y upper->lower",
-                                  "v upper->lower"}
+                                  "v upper->lower", "duration upper", "duration lower"}
     names = {p.name for p in plot_results(out)}
     assert {"states.png", "controls.png", "costates.png", "report.html"} <= names
+
+
+TWO_DI = textwrap.dedent("""\
+    name: di2
+    states: {x: {}, v: {}}
+    controls: {u: {}}
+    dynamics: {x: v, v: u}
+    phases:
+      one: {states: {x: {initial: 0}, v: {initial: 0}}, time: {final: 1}}
+      two: {states: {x: {final: 1}, v: {final: 0}}, time: {final: 2}}
+    objective: {running: "u^2"}
+    reference:
+      costates: {x: "-3 + 0*t"}
+    """)
+
+
+def test_phases_with_different_schemes(tmp_path):
+    """The rest-to-rest double integrator over [0, 2] split at t = 1, the phases on different
+    schemes (trapezoidal 7 intervals, Radau degree 4 with 5): J = 12 / T^3 = 1.5 (analytic,
+    u = 1.5 (1 - t)) to the trapezoidal rule's error, and the whole-horizon stage arrays of
+    phases with 2 and 4 stages side by side (it raised in numpy's hstack)."""
+    (tmp_path / "p.yaml").write_text(TWO_DI)
+    (tmp_path / "c.yaml").write_text(
+        "problem: p.yaml\ntranscription: {intervals: 10, phases: {one: {method: trapezoidal, "
+        "intervals: 7}, two: {method: radau, degree: 4, intervals: 5}}}\n")
+    from ocp.output.report import save
+    r = ocp.load_config(tmp_path / "c.yaml").solve(quiet=True)
+    assert r.status == "optimal" and abs(r.cost - 1.5) < 2e-2
+    assert r.trajectory.X.shape == (2, 4, 12)
+    s_one = r.phases[0].trajectory.X.shape[1]
+    assert s_one == 2 and np.isnan(r.trajectory.X[:, s_one:, :7]).all()
+    save(r, tmp_path / "out")
+
+
+def test_references_are_drawn_over_the_whole_horizon(tmp_path):
+    """A reference given once (lambda_x = -3 for the two-phase double integrator, analytic)
+    appears side by side like t in solution.npz (reference/costates/x), where the figures
+    read it; the costates match it to 1e-8."""
+    from ocp.output.bundle import read_results
+    from ocp.output.report import save
+    (tmp_path / "p.yaml").write_text(TWO_DI)
+    (tmp_path / "c.yaml").write_text("problem: p.yaml\ntranscription: {intervals: 10}\n")
+    r = ocp.load_config(tmp_path / "c.yaml").solve(quiet=True)
+    _, a = read_results(save(r, tmp_path / "out"))
+    assert a["reference/costates/x"].shape == a["t"].shape
+    assert np.abs(a["costate/x"] - a["reference/costates/x"]).max() < 1e-8
+
+
+def test_phases_run_forwards(tmp_path):
+    """A fixed end before the previous phase's end is an input error naming the phase's time
+    (it diverged); with free end times every phase's duration is kept >= 0 (minimising
+    coast.tf - burn.tf used to give a coast of -0.42 s, "optimal")."""
+    import subprocess
+    import sys
+    (tmp_path / "p.yaml").write_text(TWO_DI.replace("time: {final: 2}", "time: {final: 0.5}"))
+    (tmp_path / "c.yaml").write_text("problem: p.yaml\n")
+    p = subprocess.run([sys.executable, "-m", "ocp", "solve", str(tmp_path / "c.yaml"),
+                        "--quiet", "--out", str(tmp_path / "o")], capture_output=True, text=True)
+    assert p.returncode == 2 and "phases.two.time" in p.stderr and "end at or before" in \
+        p.stderr
+    (tmp_path / "q.yaml").write_text(textwrap.dedent("""\
+        name: neg
+        states: {x: {}}
+        controls: {u: {bounds: [-1, 1]}}
+        dynamics: {x: u}
+        phases:
+          burn: {states: {x: {initial: 0}}, time: {final: free, bounds: [0.05, 1.9], guess: 1}}
+          coast: {time: {final: free, bounds: [0.01, 3], guess: 2}}
+        objective: {terminal: "coast.tf - burn.tf"}
+        """))
+    (tmp_path / "d.yaml").write_text("problem: q.yaml\n")
+    r = ocp.load_config(tmp_path / "d.yaml").solve(quiet=True)
+    burn, coast = r.phases
+    assert r.status == "optimal" and coast.tf - coast.trajectory.t[0] >= -1e-8
+    assert abs(r.cost) < 1e-6

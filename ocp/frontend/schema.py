@@ -42,10 +42,11 @@ def _variable(control: bool) -> dict:
 
 def _nullable(schema):
     """``schema`` where a phase block may also write ``null`` (removing what it inherits),
-    at every level of its mappings."""
+    at every level of its mappings, and nothing is required (the block merges over the top
+    level's keys)."""
     if not isinstance(schema, dict):
         return schema
-    out = dict(schema)
+    out = {k: v for k, v in schema.items() if k != "required"}
     if isinstance(out.get("properties"), dict):
         out["properties"] = {k: _nullable(v) for k, v in out["properties"].items()}
     if isinstance(out.get("additionalProperties"), dict):

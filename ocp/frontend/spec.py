@@ -26,8 +26,9 @@ def parse_problem(root: View, phase: bool = False) -> ProblemSpec:
     a multi-phase problem (:mod:`ocp.frontend.phases`), whose objective may be absent or empty
     (the phase then contributes 0)."""
     if not phase and root.has("phases"):
-        raise root["phases"].error("this is a multi-phase problem",
-                                   "load it with ocp.frontend.phases.load_problem_any")
+        raise root["phases"].error("this is a multi-phase problem: solve it through a config "
+                                   "(ocp solve CONFIG); this command takes a single-phase "
+                                   "problem")
     root.mapping(PROBLEM_KEYS, required=("name",) if phase else ("name", "objective"))
     name = root["name"].text() if phase else problem_name(root["name"])   # <problem>.<phase>
     source = root["source"].text() if root.get("source") is not None else ""

@@ -52,6 +52,20 @@ def _evaluator(syms, expr: ca.SX):
     return at
 
 
+def _check_times(multi: MultiPhaseSpec, models: list[Model]) -> None:
+    """End times that the constants already put out of order are an input error: a fixed end
+    at or before the previous phase's fixed end, or a free one bounded there."""
+    last = models[0].t0
+    for ph, m in zip(multi.phases, models):
+        hi = m.tf_value if not m.free_tf else m.tf_ub
+        if last is not None and hi <= last:
+            raise ph.spec.time.where.error(
+                f"phase '{ph.name}' would end at or before {last:g}, where it starts",
+                "its time.final (or the upper bound of a free one) must exceed the previous "
+                "phase's end")
+        last = None if m.free_tf else m.tf_value
+
+
 def multiphase_nlp(config) -> tuple[Model, NLP]:
     """The first phase's Model and the joined NLP of ``config.problem`` (a MultiPhaseSpec)."""
     multi: MultiPhaseSpec = config.problem
@@ -67,8 +81,12 @@ def multiphase_nlp(config) -> tuple[Model, NLP]:
         nlps.append((ph.name, transcribe(dae, sc, tr.intervals, controls, free_t0=i > 0)))
         models.append(model)
         previous_tf = model.tf_guess
+    _check_times(multi, models)
     syms, scope = _boundary_symbols(multi, models)
     rows = []   # (name, SX, lb, ub)
+    for p, (ph, m) in enumerate(zip(multi.phases, models)):
+        if p > 0 or m.free_tf:   # phases run forwards: tf_p - t0_p >= 0
+            rows.append((f"duration {ph.name}", syms[p][3] - syms[p][2], 0.0, np.inf))
     for p in range(len(models) - 1):
         rows.append((f"time {multi.phases[p].name}->{multi.phases[p + 1].name}",
                      syms[p + 1][2] - syms[p][3], 0.0, 0.0))

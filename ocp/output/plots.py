@@ -119,6 +119,7 @@ def _hamiltonian_figure(summary, sol):
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(5, 3))
     ax.plot(sol["t"], sol["pmp/hamiltonian"], label="H")
+    _mark_phases(ax, summary)
     ax.set_xlabel(f"t [{summary['variables']['time_unit']}]")
     ax.set_ylabel("Hamiltonian H")
     ax.set_title(f"{summary['problem']}: Hamiltonian")

@@ -208,7 +208,8 @@ def _phase_arrays(result: Result) -> dict:
             if not k.startswith(("nlp/", "ipopt/")):
                 out[f"phase/{name}/{k}"] = v
     for prefix, names in (("costate/", states), ("switching/", controls),
-                          ("pmp/", ["hamiltonian"])):
+                          ("pmp/", ["hamiltonian"]), ("reference/states/", states),
+                          ("reference/controls/", controls), ("reference/costates/", states)):
         for n in names:
             key = prefix + n
             parts = [out.get(f"phase/{r.compiled.nlp.name}/{key}") for r in result.phases]
@@ -216,6 +217,15 @@ def _phase_arrays(result: Result) -> dict:
                 out[key] = np.concatenate([p if p is not None else np.full(r.trajectory.t.size,
                                                                            np.nan)
                                            for p, r in zip(parts, result.phases)])
+    phase_names = [r.compiled.nlp.name for r in result.phases]
+    bodies = [k[len(f"phase/{phase_names[0]}/"):] for k in out
+              if k.startswith(f"phase/{phase_names[0]}/body/")]
+    for key in bodies:   # the mechanism's drawings over the whole horizon
+        parts = [out.get(f"phase/{n}/{key}") for n in phase_names]
+        if all(p is not None and p.shape[:-1] == parts[0].shape[:-1] for p in parts):
+            out[key] = np.concatenate(parts, axis=-1)
+    if f"phase/{phase_names[0]}/ground/markers" in out:
+        out["ground/markers"] = out[f"phase/{phase_names[0]}/ground/markers"]
     for k in ("obj", "inf_pr", "inf_du", "mu"):
         if k in result.history:
             out[f"ipopt/{k}"] = result.history[k]

@@ -2,8 +2,9 @@
 
 From a solve's arcs (every bounded control), the horizon is split at the union of the
 switching times; in each phase a bang control is fixed at its bound and a singular or
-unsaturated one is free; the phase durations are decision variables (summing to tf - t0),
-so switching times are no longer tied to the mesh. Each phase is meshed uniformly with
+unsaturated one is free. It is an ordinary multi-phase NLP (ocp.transcription.phases): one
+phase per arc with the same dynamics, joined by time and state continuity, the end time of
+each interior arc free, so switching times are no longer tied to the mesh. Each phase is meshed uniformly with
 piecewise-constant controls, and solved to Ipopt tol 1e-12: the cost is flat (second order)
 in the switching times, so the default tolerance leaves them undetermined at the 1e-4 level.
 A trapezoidal first solve is refined with Hermite-Simpson: with a second-order scheme the
@@ -18,11 +19,13 @@ import dataclasses
 import time
 from dataclasses import dataclass
 
+import casadi as ca
 import numpy as np
 
 from ..nlp.build import Compiled
 from ..transcription.collocation import scheme
 from ..transcription.direct import transcribe
+from ..transcription.phases import Linkage, join
 from .ipopt import solve_nlp
 from .result import Result
 from .warmstart import interpolate_onto
@@ -30,16 +33,17 @@ from .warmstart import interpolate_onto
 
 @dataclass(frozen=True)
 class Refinement:
-    """The refined solve and its structure."""
+    """The refined solve (a multi-phase Result, one phase per arc) and its structure."""
     result: Result
     phases: tuple          # ({"start", "end", "controls": {name: kind}}, ...)
     switching_times: tuple
+    intervals: int
 
     def summary(self) -> dict:
         r = self.result
         return {"status": r.status, "cost": r.cost, "iterations": r.iterations,
                 "solve_time_s": r.solve_time_s, "switching_times": list(self.switching_times),
-                "phases": list(self.phases), "intervals": int(r.compiled.nlp.N)}
+                "phases": list(self.phases), "intervals": self.intervals}
 
 
 class RefinementNotApplicable(ValueError):
@@ -84,29 +88,55 @@ def refine_structure(result: Result, intervals: int | None = None,
     # what pins it: trapezoidal (order 2) let Goddard's t1 slide to 0.012 (true 0.0235)
     # with the singular phase's control on its bound; Hermite-Simpson pins it to 3e-7
     sch = nlp0.scheme if nlp0.scheme.exact_degree >= 3 else scheme("hermite-simpson")
-    nlp = transcribe(nlp0.dae, sch, 0, "piecewise-constant",
-                     tuple((n, p["end"] - p["start"]) for n, p in zip(counts, phases)))
+    nlps = []
+    for k, (ph, n) in enumerate(zip(phases, counts)):
+        mk = _arc_model(m, ph, k == 0, k == len(phases) - 1)
+        dae = dataclasses.replace(nlp0.dae, model=mk)
+        nlp = transcribe(dae, sch, n, "piecewise-constant", free_t0=k > 0)
+        w0 = interpolate_onto(nlp, nlp.w0, tr.t, tr.x, tr.u)   # the first solve as the guess
+        nlps.append((f"arc{k + 1}", dataclasses.replace(nlp, w0=w0)))
+    bc = nlp0.functions["bc"]
+
+    def links(b):   # time and state continuity; the boundary conditions join first and last
+        rows = [Linkage(f"time arc{k + 1}->arc{k + 2}", b[k + 1].t0 - b[k].tf, np.zeros(1),
+                        np.zeros(1)) for k in range(len(b) - 1)]
+        rows += [Linkage(f"x arc{k + 1}->arc{k + 2}", b[k + 1].x0 - b[k].xf, np.zeros(m.nx),
+                         np.zeros(m.nx)) for k in range(len(b) - 1)]
+        if m.boundary:
+            rows.append(Linkage("boundary conditions", bc(b[0].x0, b[-1].xf, b[-1].tf),
+                                np.concatenate([c.lb for c in m.boundary]),
+                                np.concatenate([c.ub for c in m.boundary])))
+        return rows
+    joined = join(nlps, links, lambda b: ca.MX(0), m.sense)
     # the cost is flat in a switching time (second order), so Ipopt's default tolerance
     # leaves the time undetermined at the 1e-4 level: solve the refined problem tightly
     ipopt = {**comp.config.ipopt, "tol": min(1e-12, comp.config.ipopt.get("tol", 1.0)),
              "acceptable_tol": 1e-12}
-    comp = Compiled(dataclasses.replace(comp.config, ipopt=ipopt), m, nlp,
+    comp = Compiled(dataclasses.replace(comp.config, ipopt=ipopt), m, joined,
                     time.perf_counter() - start)
-    lbx, ubx, w0 = nlp.lbx.copy(), nlp.ubx.copy(), nlp.w0.copy()
-    first = np.concatenate([[0], np.cumsum(counts)])
-    for p, ph in enumerate(phases):
-        for name, kind in ph["controls"].items():
-            i = m.control_names.index(name)
-            cols = nlp.w_index["u"][i, first[p]:first[p + 1]]
-            if kind in ("lower", "upper"):
-                lbx[cols] = ubx[cols] = m.u_lb[i] if kind == "lower" else m.u_ub[i]
-    # guess: the first solve, interpolated onto the phase meshes
-    w0 = np.clip(interpolate_onto(nlp, w0, tr.t, tr.x, tr.u), lbx, ubx)
-    idx = nlp.w_index
-    refined = solve_nlp(comp, w0, lbx, ubx, quiet)
-    d = refined.w[idx["durations"]]
-    times = tuple(float(t0 + s) for s in np.cumsum(d)[:-1])
-    out = []
-    for ph, a, b in zip(phases, [t0] + list(times), list(times) + [refined.tf]):
-        out.append({"start": float(a), "end": float(b), "controls": ph["controls"]})
-    return Refinement(refined, tuple(out), times)
+    refined = solve_nlp(comp, joined.w0, joined.lbx, joined.ubx, quiet)
+    times = tuple(float(r.tf) for r in refined.phases[:-1])
+    out = [{"start": float(r.trajectory.t[0]), "end": float(r.tf), "controls": ph["controls"]}
+           for r, ph in zip(refined.phases, phases)]
+    return Refinement(refined, tuple(out), times, sum(counts))
+
+
+def _arc_model(m, ph: dict, first: bool, last: bool):
+    """The model of one arc: a bang control fixed at its bound; the initial values and the
+    problem's start only in the first arc, the final values, the end time and the terminal
+    cost only in the last (the boundary conditions become a linkage); an interior arc ends
+    at a free time in [t0, tf]."""
+    inf = np.full(m.nx, np.inf)
+    u_lb, u_ub = m.u_lb.copy(), m.u_ub.copy()
+    for name, kind in ph["controls"].items():
+        i = m.control_names.index(name)
+        if kind in ("lower", "upper"):
+            u_lb[i] = u_ub[i] = m.u_lb[i] if kind == "lower" else m.u_ub[i]
+    change = dict(u_lb=u_lb, u_ub=u_ub, boundary=(), t0=ph["start"])
+    if not first:
+        change.update(x0_lb=-inf, x0_ub=inf)
+    if not last:
+        change.update(xf_lb=-inf, xf_ub=inf, terminal=ca.SX(0), tf_value=None,
+                      tf_lb=m.t0, tf_ub=m.tf_ub if m.free_tf else m.tf_value,
+                      tf_guess=ph["end"])
+    return dataclasses.replace(m, **change)

@@ -65,9 +65,16 @@ def joined(comp: Compiled, phases: tuple, common: dict, errors: tuple) -> Result
         return np.stack([arr[own.index(n)] if n in own else np.full(shape, np.nan)
                          for n in names]) if names else np.zeros((0,) + shape)
 
+    s_max = max(r.trajectory.t_stage.shape[0] for r in phases)
+
+    def pad(a: np.ndarray) -> np.ndarray:   # phases of fewer stages: NaN in the extra ones
+        extra = s_max - a.shape[-2]
+        return np.concatenate([a, np.full(a.shape[:-2] + (extra, a.shape[-1]), np.nan)],
+                              axis=-2) if extra else a
+
     def stage(names, which, r, key):
         own = list(getattr(r.compiled.model, which))
-        arr = getattr(r.trajectory, key)
+        arr = pad(getattr(r.trajectory, key))
         return np.stack([arr[own.index(n)] if n in own else np.full(arr.shape[1:], np.nan)
                          for n in names]) if names else np.zeros((0,) + arr.shape[1:])
     trs = [r.trajectory for r in phases]
@@ -75,7 +82,7 @@ def joined(comp: Compiled, phases: tuple, common: dict, errors: tuple) -> Result
         np.concatenate([t.t for t in trs]),
         np.hstack([rows(states, "state_names", r, r.trajectory.t.shape) for r in phases]),
         np.hstack([rows(controls, "control_names", r, r.trajectory.t.shape) for r in phases]),
-        np.hstack([t.t_stage for t in trs]),
+        np.hstack([pad(t.t_stage) for t in trs]),
         np.concatenate([stage(states, "state_names", r, "X") for r in phases], axis=2),
         np.concatenate([stage(controls, "control_names", r, "U") for r in phases], axis=2),
         trs[-1].tf, np.concatenate([t.h for t in trs]))
