@@ -189,3 +189,66 @@ def test_phases_run_forwards(tmp_path):
     burn, coast = r.phases
     assert r.status == "optimal" and coast.tf - coast.trajectory.t[0] >= -1e-8
     assert abs(r.cost) < 1e-6
+
+
+DROP = textwrap.dedent("""\
+    name: drop
+    parameters: {g: 9.81, m: 2}
+    mechanics:
+      coordinates: [x, y]
+      kinetic_energy: "0.5*m*(x_dot^2 + y_dot^2)"
+      potential_energy: "m*g*y"
+      generalized_forces: {x: u}
+    controls: {u: {}}
+    phases:
+      fall:
+        states: {x: {initial: 0}, y: {initial: 1, final: 0}, x_dot: {initial: 1},
+                 y_dot: {initial: 0}}
+        time: {final: free, bounds: [0.1, 2], guess: 0.45}
+      AFTER
+    IMPACT
+    objective: {running: "u^2"}
+    """)
+
+
+def _drop(tmp_path, after: str, impact: str):
+    (tmp_path / "p.yaml").write_text(DROP.replace("  AFTER", textwrap.indent(after, "  "))
+                                     .replace("IMPACT", impact))
+    (tmp_path / "c.yaml").write_text("problem: p.yaml\ntranscription: {intervals: 20}\n")
+    return ocp.load_config(tmp_path / "c.yaml").solve(quiet=True)
+
+
+def test_a_plastic_impact_onto_the_ground(tmp_path):
+    """A point mass (m = 2) dropped from y = 1 lands at t1 = sqrt(2/g) (free fall: the control
+    pushes along x only) and then slides on y = 0 (the next phase's constraint). The impact
+    map M (qd+ - qd-) = Jc^T Lambda, Jc qd+ = 0 keeps x_dot and zeroes y_dot, with the
+    impulse Lambda = m |y_dot-| = m g t1 (analytic)."""
+    from ocp.output.serialise import summary
+    r = _drop(tmp_path, textwrap.dedent("""\
+        slide:
+          mechanics: {constraints: {ground: "y"}}
+          states: {x: {final: 2}, x_dot: {final: 0}}
+          time: {final: 2}
+        """), "impacts: {slide: {}}")
+    assert r.status == "optimal"
+    fall, slide = r.phases
+    t1 = math.sqrt(2 / 9.81)
+    assert abs(fall.tf - t1) < 1e-9
+    xd, yd = (fall.trajectory.x[i, -1] for i in (2, 3))
+    assert abs(slide.trajectory.x[3, 0]) < 1e-12 and abs(slide.trajectory.x[2, 0] - xd) < 1e-12
+    impulse = summary(r)["reports"]["impulse slide"][0]
+    assert abs(abs(impulse) - 2 * abs(yd)) < 1e-9 and abs(abs(yd) - 9.81 * t1) < 1e-9
+
+
+def test_a_bounce_with_restitution(tmp_path):
+    """The same mass bouncing off y = 0 (contact y, restitution 1/2) into a free flight:
+    y_dot+ = -e y_dot- = g t1 / 2, x_dot unchanged (analytic)."""
+    r = _drop(tmp_path, textwrap.dedent("""\
+        flight:
+          states: {x: {final: 2}}
+          time: {final: 1.5}
+        """), "impacts: {flight: {contact: y, restitution: 0.5}}")
+    assert r.status == "optimal"
+    fall, flight = r.phases
+    assert abs(flight.trajectory.x[3, 0] + 0.5 * fall.trajectory.x[3, -1]) < 1e-10
+    assert abs(flight.trajectory.x[2, 0] - fall.trajectory.x[2, -1]) < 1e-12

@@ -20,11 +20,12 @@ from .spec_types import OBJECTIVE_KEYS, PROBLEM_KEYS, Expr, ObjectiveSpec
 from .spec_values import _identifier, _named_exprs, _opt_expr, problem_name
 from .yamlio import View, load_file, load_text, same_name
 
-MULTI_KEYS = PROBLEM_KEYS + ("phases", "linkages", "continuity")
+MULTI_KEYS = PROBLEM_KEYS + ("phases", "linkages", "continuity", "impacts")
+IMPACT_KEYS = ("contact", "restitution")
 PHASE_KEYS = ("description", "definitions", "states", "controls", "dynamics", "mechanics",
               "time", "path_constraints", "initial_constraints", "final_constraints",
               "objective", "outputs", "reference")
-NOT_INHERITED = ("name", "source", "description", "phases", "linkages", "continuity",
+NOT_INHERITED = ("name", "source", "description", "phases", "linkages", "continuity", "impacts",
                  "objective", "time")
 TOP_TIME_KEYS = ("initial", "unit")
 PHASE_OBJECTIVE_KEYS = ("running", "terminal")
@@ -36,6 +37,18 @@ class PhaseSpec:
     """One phase: its name and the complete single-phase problem of its merged block."""
     name: str
     spec: ProblemSpec     # spec.name is "<problem>.<phase>"
+    where: Where
+
+
+@dataclass(frozen=True)
+class Impact:
+    """An impact at the start of phase ``phase`` (an index >= 1): the coordinates are
+    continuous, the velocities jump by M (qd+ - qd-) = J^T Lambda with J qd+ = -e J qd-, J the
+    Jacobian of ``contact`` (expressions of the coordinates; None: the holonomic constraints of
+    the phase the impact leads into) and e the ``restitution`` (None: 0, plastic)."""
+    phase: int
+    contact: tuple          # (Expr, ...) or ()
+    restitution: Expr | None
     where: Where
 
 
@@ -54,6 +67,7 @@ class MultiPhaseSpec:
     linkages: tuple[Expr, ...]
     objective: ObjectiveSpec
     parameters: tuple
+    impacts: tuple = ()      # (Impact, ...): velocity jumps into phases (mechanics)
 
     @property
     def phase_names(self) -> tuple[str, ...]:
@@ -246,7 +260,38 @@ def parse_multi(root: View) -> MultiPhaseSpec:
                        "top level, or a phase's objective")
     return MultiPhaseSpec(root.tree.file, name, source, tuple(phases), _continuity(root, phases),
                           tuple(linkages), ObjectiveSpec(ov.where(), sense, terminal, None),
-                          parameters)
+                          parameters, _impacts(root, phases))
+
+
+def _impacts(root: View, phases: list[PhaseSpec]) -> tuple:
+    """``impacts: {<phase>: {contact: expr | [expr, ...], restitution: e}}``: into a later
+    phase of a mechanics problem whose coordinates are those of the phase before."""
+    if not root.has("impacts") or root.get("impacts") is None:
+        return ()
+    names = [p.name for p in phases]
+    out = []
+    for name, v in root["impacts"].items():
+        if name not in names:
+            raise v.error(f"unknown phase '{name}'", did_you_mean(name, names))
+        k = names.index(name)
+        if k == 0:
+            raise v.error("an impact happens between phases: the first phase has none before it")
+        before, after = phases[k - 1].spec.mechanics, phases[k].spec.mechanics
+        if before is None or after is None or before.coordinates != after.coordinates:
+            raise v.error(f"an impact into '{name}' needs mechanics with the same coordinates "
+                          f"in '{name}' and '{names[k - 1]}'")
+        v.mapping(IMPACT_KEYS)
+        contact = ()
+        if v.has("contact") and v.get("contact") is not None:
+            cv = v["contact"]
+            items = cv.seq() if isinstance(cv.value, list) else [cv]
+            contact = tuple(_opt_expr(c) for c in items)
+        restitution = _opt_expr(v["restitution"]) if v.has("restitution") else None
+        if not contact and not after.constraints and after.multibody is None:
+            raise v.error(f"phase '{name}' has no holonomic constraints to impact onto",
+                          "give contact: [expressions of the coordinates]")
+        out.append(Impact(k, contact, restitution, v.where()))
+    return tuple(out)
 
 
 def parse_any(root: View) -> ProblemSpec | MultiPhaseSpec:

@@ -72,7 +72,11 @@ def _phase_props(props: dict) -> dict:
             "linkages": {"type": "array", "items": EXPR,
                          "description": "relations between boundary values"},
             "continuity": {"anyOf": [choice, {"type": "object",
-                                              "additionalProperties": choice}]}}
+                                              "additionalProperties": choice}]},
+            "impacts": {"type": "object", "description": "phase -> impact map into it",
+                        "additionalProperties": _obj(P.IMPACT_KEYS, props={
+                            "contact": {"anyOf": [EXPR, {"type": "array", "items": EXPR}]},
+                            "restitution": EXPR})}}
 
 
 def problem_schema() -> dict:

@@ -16,7 +16,7 @@ import casadi as ca
 import numpy as np
 
 from ..dae.index1 import build_dae
-from ..frontend.expr import Scope, compile_expr, compile_relation
+from ..frontend.expr import Scope, compile_expr, compile_number, compile_relation
 from ..frontend.phases import MultiPhaseSpec, boundary_names
 from ..model.compile import Model, compile_model
 from ..transcription.collocation import scheme
@@ -90,7 +90,16 @@ def multiphase_nlp(config) -> tuple[Model, NLP]:
     for p in range(len(models) - 1):
         rows.append((f"time {multi.phases[p].name}->{multi.phases[p + 1].name}",
                      syms[p + 1][2] - syms[p][3], 0.0, 0.0))
+    impacts = {imp.phase: imp for imp in multi.impacts}
+    reports = {}
+    for k, imp in impacts.items():
+        row, impulse = _impact(imp, models[k], models[0].parameters, syms[k - 1], syms[k])
+        rows.append((f"impact {multi.phases[k].name}", row, 0.0, 0.0))
+        reports[f"impulse {multi.phases[k].name}"] = impulse
     for p, state in multi.continuity:
+        if p + 1 in impacts and state in models[p + 1].state_names[
+                models[p + 1].mech.n:2 * models[p + 1].mech.n]:
+            continue   # the impact map gives the velocities after it
         a, b = models[p], models[p + 1]
         rows.append((f"{state} {multi.phases[p].name}->{multi.phases[p + 1].name}",
                      syms[p + 1][0][b.state_names.index(state)]
@@ -101,10 +110,36 @@ def multiphase_nlp(config) -> tuple[Model, NLP]:
     evaluators = [(name, _evaluator(syms, g), lb, ub) for name, g, lb, ub in rows]
 
     def links(bounds):
-        return [Linkage(name, at(bounds), np.atleast_1d(float(lb)), np.atleast_1d(float(ub)))
-                for name, at, lb, ub in evaluators]
+        rows = [(name, at(bounds), lb, ub) for name, at, lb, ub in evaluators]
+        return [Linkage(name, g, np.full(int(g.shape[0]), float(lb)),
+                        np.full(int(g.shape[0]), float(ub))) for name, g, lb, ub in rows]
     t = multi.objective.terminal
     terminal = _evaluator(syms, compile_expr(t.text, scope, t.where) if t is not None
                           else ca.SX(0.0))
     sense = -1.0 if multi.objective.sense == "maximize" else 1.0
-    return models[0], join(nlps, links, terminal, sense)
+    report_fns = {name: _evaluator(syms, expr) for name, expr in reports.items()}
+    return models[0], join(nlps, links, terminal, sense,
+                           lambda b: {name: at(b) for name, at in report_fns.items()})
+
+
+def _impact(imp, model: Model, parameters: dict, before, after) -> tuple[ca.SX, ca.SX]:
+    """The impact map's rows and the impulse, in the boundary symbols: with q = q(t1+),
+    J the contact Jacobian stacked on the next phase's constraint Jacobian (or that alone),
+    S = J M^-1 J^T, Lambda = -(1 + e) S^-1 J qd- (the constraints' rows of J qd- are 0),
+    qd+ = qd- + M^-1 J^T Lambda (so M (qd+ - qd-) = J^T Lambda and J qd+ = -e J qd-, the
+    plastic impact e = 0 puts qd+ on the contact's tangent space); q is continuous."""
+    mech = model.mech
+    n = mech.n
+    scope = Scope({**parameters, **{c: mech.q[i] for i, c in enumerate(
+        model.state_names[:n])}}, None, "an impact's contact depends on the coordinates only")
+    J = mech.Jc   # the constraints the phase keeps (a closed chain stays closed) ...
+    if imp.contact:   # ... under the contact's impulse, which comes first
+        J = ca.vertcat(ca.jacobian(ca.vertcat(*[compile_expr(e.text, scope, e.where)
+                                                for e in imp.contact]), mech.q), J)
+    e = compile_number(imp.restitution.text, Scope(dict(parameters)), imp.restitution.where) \
+        if imp.restitution is not None else 0.0
+    q, qd_minus, qd_plus = after[0][:n], before[1][n:2 * n], after[0][n:2 * n]
+    M, J = (ca.substitute(a, mech.q, q) for a in (mech.M, J))
+    MinvJT = ca.solve(M, J.T)
+    impulse = -(1 + e) * ca.solve(ca.mtimes(J, MinvJT), ca.mtimes(J, qd_minus))
+    return qd_plus - (qd_minus + ca.mtimes(MinvJT, impulse)), impulse

@@ -64,6 +64,8 @@ def summary(result: Result) -> dict:
         out["linkages"] = {name: {"value": g[ix].tolist(), "multiplier":
                                   result.lam_g[ix].tolist()}
                            for name, ix in nlp.linkages.items()}
+        for name, fn in nlp.functions.get("reports", {}).items():   # impact impulses
+            out.setdefault("reports", {})[name] = np.array(fn(result.w)).ravel().tolist()
     elif result.compiled.nlp.dae.nc:
         out["holonomic"] = {
             "constraints": list(result.compiled.model.mech.constraint_names),

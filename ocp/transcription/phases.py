@@ -51,10 +51,12 @@ def view(nlp: NLP, phase: NLP, w_offset: int, g_offset: int, name: str) -> NLP:
         w0=nlp.w0, layout=phase.layout.shifted(w_offset, g_offset), parts={}, name=name)
 
 
-def join(phases: list[tuple[str, NLP]], links, terminal, sense: float) -> NLP:
-    """The multi-phase NLP. ``links(boundaries) -> [Linkage, ...]`` and
-    ``terminal(boundaries) -> MX`` (the global Mayer term, unsigned) are given the phases'
-    :class:`Boundary` values in order."""
+def join(phases: list[tuple[str, NLP]], links, terminal, sense: float, reports=None) -> NLP:
+    """The multi-phase NLP. ``links(boundaries) -> [Linkage, ...]``,
+    ``terminal(boundaries) -> MX`` (the global Mayer term, unsigned) and
+    ``reports(boundaries) -> {name: MX}`` (quantities to report, e.g. impact impulses: they
+    become ``functions["reports"]``, Functions of w) are given the phases' :class:`Boundary`
+    values in order."""
     sizes = [p.w0.size for _, p in phases]
     a = np.concatenate([[0], np.cumsum(sizes)]).astype(int)
     W = ca.MX.sym("w", int(a[-1]))
@@ -105,7 +107,10 @@ def join(phases: list[tuple[str, NLP]], links, terminal, sense: float) -> NLP:
                  np.concatenate([p.ubx for _, p in phases]),
                  np.concatenate(lbg), np.concatenate(ubg),
                  np.concatenate([p.w0 for _, p in phases]),
-                 None, first.scheme, first.dae, {}, first.controls,
+                 None, first.scheme, first.dae,
+                 {"reports": {name: ca.Function("report", [W], [v])
+                              for name, v in (reports(bounds) if reports else {}).items()}},
+                 first.controls,
                  {"w": W, "segments": segments, "terminal": total_terminal, "sense": sense},
                  linkages=link_index)
     # d/dw of s Phi + nu_link . g_link: the boundary terms each phase's transversality and
