@@ -252,3 +252,20 @@ def test_a_bounce_with_restitution(tmp_path):
     fall, flight = r.phases
     assert abs(flight.trajectory.x[3, 0] + 0.5 * fall.trajectory.x[3, -1]) < 1e-10
     assert abs(flight.trajectory.x[2, 0] - fall.trajectory.x[2, -1]) < 1e-12
+
+
+def test_mesh_refinement_of_every_phase(root, tmp_path):
+    """Mesh refinement on a multi-phase problem splits each phase's intervals by its own
+    local errors until every phase's max e_k <= 1e-7 (two-phase brachistochrone, Hermite-
+    Simpson from 4 intervals a phase): converged, the cost within 1e-7 of the cycloid's
+    1.801603122453 (analytic; the states' local error bounds it, not the cost's), the
+    phases' meshes recorded."""
+    (tmp_path / "c.yaml").write_text(
+        f"problem: {root / 'problems/brachistochrone_two_phase.yaml'}\n"
+        "transcription: {intervals: 4}\nmesh_refinement: {tolerance: 1.0e-7}\n")
+    r = ocp.load_config(tmp_path / "c.yaml").solve(quiet=True)
+    mr = r.mesh_refinement
+    assert r.status == "optimal" and mr["converged"] and mr["max_error"] <= 1e-7
+    assert abs(r.cost - 1.801603122453) < 1e-7 * 1.801603122453
+    assert set(mr["history"][-1]["phases"]) == {"upper", "lower"}
+    assert mr["history"][-1]["intervals"] > mr["history"][0]["intervals"]

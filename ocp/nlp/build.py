@@ -33,8 +33,8 @@ def compile_config(config: Config, mesh=None, dae=None) -> Compiled:
     problem is built phase by phase and joined (:func:`ocp.nlp.multiphase.multiphase_nlp`;
     ``model`` is then its first phase's)."""
     start = time.perf_counter()
-    if isinstance(config.problem, MultiPhaseSpec):
-        model, nlp = multiphase_nlp(config)
+    if isinstance(config.problem, MultiPhaseSpec):   # mesh: phase name -> node fractions
+        model, nlp = multiphase_nlp(config, mesh)
         return Compiled(config, model, nlp, time.perf_counter() - start)
     if dae is None:
         dae = build_dae(compile_model(config.problem), config.constraints)

@@ -66,8 +66,9 @@ def _check_times(multi: MultiPhaseSpec, models: list[Model]) -> None:
         last = None if m.free_tf else m.tf_value
 
 
-def multiphase_nlp(config) -> tuple[Model, NLP]:
-    """The first phase's Model and the joined NLP of ``config.problem`` (a MultiPhaseSpec)."""
+def multiphase_nlp(config, meshes: dict | None = None) -> tuple[Model, NLP]:
+    """The first phase's Model and the joined NLP of ``config.problem`` (a MultiPhaseSpec);
+    ``meshes``: phase name -> node fractions of a non-uniform mesh (mesh refinement)."""
     multi: MultiPhaseSpec = config.problem
     models, nlps, previous_tf = [], [], None
     for i, ph in enumerate(multi.phases):
@@ -77,8 +78,11 @@ def multiphase_nlp(config) -> tuple[Model, NLP]:
         dae = build_dae(model, config.constraints)
         tr = config.transcription.for_phase(ph.name)
         sc, controls = scheme(tr.method, tr.degree), resolve_controls(dae, tr.controls)
-        check(dae, sc, tr.intervals, controls, config.file, f"transcription (phase {ph.name})")
-        nlps.append((ph.name, transcribe(dae, sc, tr.intervals, controls, free_t0=i > 0)))
+        mesh = (meshes or {}).get(ph.name)
+        check(dae, sc, tr.intervals if mesh is None else len(mesh) - 1, controls, config.file,
+              f"transcription (phase {ph.name})")
+        nlps.append((ph.name, transcribe(dae, sc, tr.intervals, controls, mesh=mesh,
+                                         free_t0=i > 0)))
         models.append(model)
         previous_tf = model.tf_guess
     _check_times(multi, models)

@@ -61,11 +61,9 @@ def solve(config: frontend.Config, quiet: bool = False, strict: bool = False,
     Progress lines go to stderr unless ``quiet``; ``verbose`` shows Ipopt's own log instead.
     ``warm_start_from``: a results directory whose solution starts the solve (ocp.solver.warmstart);
     a config with ``mesh_refinement`` solves on a sequence of meshes (ocp.solver.mesh)."""
-    if isinstance(config.problem, frontend.MultiPhaseSpec) and (
-            config.mesh_refinement is not None or warm_start_from is not None):
-        raise OcpError("mesh refinement and --warm-start are not available for multi-phase "
-                       "problems yet", file=config.file,
-                       key="mesh_refinement" if config.mesh_refinement else None)
+    if isinstance(config.problem, frontend.MultiPhaseSpec) and warm_start_from is not None:
+        raise OcpError("--warm-start is not available for multi-phase problems yet",
+                       file=config.file)
     if config.mesh_refinement is not None and warm_start_from is None:
         mr = refine_mesh(config, config.mesh_refinement["tolerance"],
                          config.mesh_refinement["max_iterations"],

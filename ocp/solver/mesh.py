@@ -65,8 +65,11 @@ def split(mesh: np.ndarray, err: np.ndarray, tol: float, order: int) -> np.ndarr
 
 def refine_mesh(config, tol: float, max_iterations: int = 6, max_intervals: int = 5000,
                 quiet: bool = True) -> MeshRefinement:
-    """Solve ``config`` on its uniform mesh, then refine until max e_k <= ``tol``."""
+    """Solve ``config`` on its uniform mesh, then refine until max e_k <= ``tol`` (a
+    multi-phase problem: every phase's mesh, :func:`refine_phase_meshes`)."""
     comp = compile_config(config)
+    if comp.nlp.phases:
+        return refine_phase_meshes(config, comp, tol, max_iterations, max_intervals, quiet)
     dae, order = comp.nlp.dae, scheme_order(comp.nlp.scheme)
     mesh = np.linspace(0.0, 1.0, comp.nlp.N + 1)
     result = solve_nlp(comp, comp.nlp.w0, comp.nlp.lbx, comp.nlp.ubx, quiet)
@@ -94,3 +97,46 @@ def refine_mesh(config, tol: float, max_iterations: int = 6, max_intervals: int 
         result = solve_nlp(comp, w0, comp.nlp.lbx, comp.nlp.ubx, quiet, False,
                            WarmStart(w0, None, None, "interpolated"))
     return MeshRefinement(result, tuple(history), mesh, converged)
+
+
+def refine_phase_meshes(config, comp, tol: float, max_iterations: int, max_intervals: int,
+                        quiet: bool) -> MeshRefinement:
+    """Mesh refinement of a multi-phase problem: each phase's intervals are split by their own
+    local errors (the phase's scheme order), all phases re-solved together from the previous
+    solution interpolated phase by phase; it stops when every phase's max e_k <= ``tol``.
+    ``mesh`` of the result is the concatenation of the phases' node fractions, ``meshes`` in
+    the summary per phase."""
+    meshes = {v.name: np.linspace(0.0, 1.0, v.N + 1) for v in comp.nlp.phases}
+    result = solve_nlp(comp, comp.nlp.w0, comp.nlp.lbx, comp.nlp.ubx, quiet)
+    history, converged = [], False
+    for it in range(max_iterations + 1):
+        errs = {r.compiled.nlp.name: local_errors(r) for r in result.phases}
+        worst = max(float(e.max()) for e in errs.values())
+        history.append({"intervals": int(sum(m.size - 1 for m in meshes.values())),
+                        "max_error": worst, "iterations": result.iterations,
+                        "cost": result.cost, "status": result.status,
+                        "phases": {n: int(m.size - 1) for n, m in meshes.items()}})
+        if worst <= tol:
+            converged = True
+            break
+        if not result.success or it == max_iterations:
+            break
+        new = {v.name: split(meshes[v.name], errs[v.name], tol, scheme_order(v.scheme))
+               if errs[v.name].max() > tol else meshes[v.name] for v in comp.nlp.phases}
+        if sum(m.size - 1 for m in new.values()) > max_intervals:
+            break
+        comp = compile_config(config, mesh=new)
+        w0 = comp.nlp.w0.copy()
+        for v, r in zip(comp.nlp.phases, result.phases):   # times first, then the values
+            tr = r.trajectory
+            for key, value in (("tf", tr.tf), ("t0", tr.t[0])):
+                if v.w_index[key].size:
+                    w0[v.w_index[key]] = value
+        for v, r in zip(comp.nlp.phases, result.phases):
+            tr = r.trajectory
+            w0 = interpolate_onto(v, w0, tr.t, tr.x, tr.u)
+        meshes = new
+        result = solve_nlp(comp, w0, comp.nlp.lbx, comp.nlp.ubx, quiet, False,
+                           WarmStart(w0, None, None, "interpolated"))
+    return MeshRefinement(result, tuple(history), np.concatenate(list(meshes.values())),
+                          converged)
