@@ -4,4 +4,4 @@ output: results/cart_pole
 expect:
   cost: 58.80767
   rtol: 1.0e-3
-  source: "local minimum from the straight-line guess (benchmarks REFERENCE.md, re-solved with Radau)"
+  source: "local minimum from the straight-line guess (recorded by this project, re-solved with Radau)"

@@ -8,4 +8,4 @@ output: results/fuller
 expect:
   cost: 1.528035095e-5
   rtol: 1.0e-4
-  source: "derived analytic optimum 2 * 0.01^(5/2) * V(1, 0) (benchmarks REFERENCE.md); mintOC 1.5296058e-5"
+  source: "derived analytic optimum 2 * 0.01^(5/2) * V(1, 0) (from the closed-form synthesis of Fuller 1963, J. Electronics and Control; mintOC 1.5296058e-5)"

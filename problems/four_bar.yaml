@@ -6,7 +6,7 @@
 # Links 1, 2, 1.5 and ground 2 form a Grashof crank-rocker: the crank turns fully and the
 # coupler-rocker pair never aligns, so Jc restricted to (th2, th3) stays invertible.
 # The guesses of th2, th3 only pick the assembly branch (rocker tip above the ground line).
-# No published optimum exists for a closed-chain task (see benchmarks REFERENCE.md); the
+# No published optimum exists for a closed-chain task ; the
 # regression value is recorded from this project and cross-checked between transcriptions.
 name: four_bar
 source: constrained-dynamics chapter, worked example "planar two-link closed chain"

@@ -1,9 +1,9 @@
 # Fuller's problem (mintOC variant): the optimal control chatters, with infinitely many
 # switches accumulating geometrically into a singular arc x = 0, w = 1/2.
 # mintOC publishes 1.5296058e-5 (numerical); derived analytic optimum
-# J* = 2 * 0.01^(5/2) * V(1, 0) = 1.528035095e-5 (benchmarks REFERENCE.md).
+# J* = 2 * 0.01^(5/2) * V(1, 0) = 1.528035095e-5 (from the closed-form synthesis of Fuller 1963).
 name: fuller
-source: mintOC, Fuller's problem; analytic value derived in benchmarks REFERENCE.md
+source: mintOC, Fuller's problem; analytic value from Fuller's synthesis (Fuller 1963)
 states:
   x0: {initial: 0.01, final: 0.01}
   x1: {initial: 0, final: 0}

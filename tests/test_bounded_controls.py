@@ -34,7 +34,7 @@ def test_singular_lq_bang_then_singular(solve_config):
 def test_hermite_simpson_node_controls_ring_on_singular_arc(solve_config):
     """The reason piecewise-constant controls are needed: with free node and midpoint controls
     the singular arc of the same problem carries node/midpoint oscillations of order 0.1..1
-    (REFERENCE.md lessons), while the piecewise-constant solution stays within 1e-4 of u = 0."""
+    (measured by this project), while the piecewise-constant solution stays within 1e-4 of u = 0."""
     r = solve_config("singular_lq", "transcription.controls=node")
     t, U = r.trajectory.t_stage, r.trajectory.U[0]
     ringing = np.abs(U[t > 1.1]).max()

@@ -135,7 +135,7 @@ def test_goddard_bang_singular_bang(solve_config):
     """Goddard (COPS 3.0): T = Tmax -> singular -> 0 with t2 = 0.07268 within one interval
     (trapezoidal, 400 piecewise-constant intervals, h ~ 5e-4) and t1 = 0.02351 within two
     (measured 0.02286 with trapezoidal 400, Hermite-Simpson 200 and 400, Radau 200: the cost is
-    flat in t1, REFERENCE.md); lambda(0) = (-4.5729, -0.17430, -0.06225) (for J = -h(tf))
+    flat in t1); lambda(0) = (-4.5729, -0.17430, -0.06225) (for J = -h(tf))
     to 0.5 %."""
     r = solve_config("goddard")
     kinds, ts, a = _arcs(r, "T")

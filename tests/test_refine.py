@@ -44,8 +44,8 @@ def test_catalyst_mixing_switching_times_to_1e_5(solve_config):
 
 def test_goddard_refined_cost_is_mesh_independent(solve_config):
     """Goddard refined (the trapezoidal first solve is refined with Hermite-Simpson): h(tf)
-    agrees between 400 and 800 intervals to 1e-7 relative and with the switching-time solve of
-    REFERENCE.md (1.012836918) to 1e-7; the switching times agree between the meshes to 1e-6
+    agrees between 400 and 800 intervals to 1e-7 relative and with this project's recorded
+    switching-time solve (1.012836918) to 1e-7; the switching times agree between the meshes to 1e-6
     and with the published t1 = 0.02351, t2 = 0.07268 to 1e-5 (measured 0.0235098, 0.0726711).
     With the trapezoidal scheme kept, t1 slid to 0.012 (the cost is flat in it)."""
     a, b = _two_meshes(solve_config("goddard"))
