@@ -2,7 +2,7 @@
 
 Every input of interval k's Function is a linear function of the decision vector,
 z_k = A_k w + b_k (nodes, stages, controls and slacks are entries of w; node times and steps
-are linear in tf or the phase durations), so with G_k(z_k) the interval's constraints and
+are linear in t0 and tf), so with G_k(z_k) the interval's constraints and
 q_k(z_k) its cost quadrature:
     jac_g  = [d g_head/dw; blockdiag(dG_k/dz_k) A; d g_tail/dw]
     grad_f = s grad phi + s A^T [dq_k/dz_k]_k

@@ -74,7 +74,7 @@ def from_bounds(nlp) -> Scaling:
                 D[ix] = typical(ix)
                 if kind == "state":
                     S[nlp.g_index["defect"][i].ravel().astype(int)] = 1.0 / D[ix[0]]
-    for name in ("tf", "t0", "durations"):
+    for name in ("tf", "t0"):
         ix = idx.get(name, np.zeros(0, int)).ravel().astype(int)
         if ix.size:
             D[ix] = typical(ix)

@@ -1,18 +1,17 @@
 """DAE + scheme -> NLP: direct collocation built from per-interval SX Functions mapped over the mesh.
 
-Notation: N intervals with node times t = t0 + E d, where d = (tf - t0,) and E = tau (a uniform
-grid on [0, 1]) for one phase, or d the phase durations (decision variables summing to
-tf - t0) and E their uniform split; h_k = t_{k+1} - t_k; x_k node states, X_{k,i} stage
+Notation: N intervals with node times t = t0 + tau (tf - t0), tau the mesh's node fractions
+in [0, 1] (the column E); h_k = t_{k+1} - t_k; x_k node states, X_{k,i} stage
 states, u at the stages. Decision vector w, ordered by time (banded KKT): for each interval k
     z_k = [x_k; u_k (Lobatto only); X_int; U_int; u_{k+1} (Radau only); gamma_k; nu_k]
-followed by [x_N; u_N (Lobatto only)], tf when free, and the phase durations. With
+followed by [x_N; u_N (Lobatto only)], tf when free, and t0 when free. With
 piecewise-constant controls the block is [x_k; X_int; u_k; gamma_k; nu_k], u_k held on
 [t_k, t_{k+1}). gamma, nu (c each) are the projection slacks that keep the end state of each
 interval on Phi = 0 and Jc qd = 0 when the invariants are enforced at every node (Posa,
 Kuindersma & Tedrake 2016). Constraints, also by time:
     [node-0 path + invariants; for each k: defects_k, path at stages_k, invariants at x_{k+1};
-     boundary conditions; sum of the phase durations = tf - t0].
-``NLP.w_index`` / ``NLP.g_index`` map each named block to its integer positions.
+     boundary conditions]; several phases are joined by ocp.transcription.phases.
+The layout (:class:`ocp.transcription.layout.PhaseLayout`) maps each block to its positions.
 """
 from __future__ import annotations
 
@@ -145,35 +144,17 @@ def resolve_controls(dae: DAE, requested: str) -> str:
     return "node"
 
 
-def phase_matrix(phases) -> np.ndarray:
-    """E with node times t = t0 + E d for phase durations d, each phase split uniformly."""
-    P = len(phases)
-    rows = [np.zeros(P)]
-    for p, n in enumerate(phases):
-        for i in range(1, n + 1):
-            r = np.zeros(P)
-            r[:p] = 1.0
-            r[p] = i / n
-            rows.append(r)
-    return np.array(rows)
-
-
 def transcribe(dae: DAE, sc: Scheme, N: int, controls: str = "node",
-               phases: tuple | None = None, mesh: np.ndarray | None = None,
-               free_t0: bool = False) -> NLP:
+               mesh: np.ndarray | None = None, free_t0: bool = False) -> NLP:
     """Build the collocation NLP on a uniform mesh of N intervals.
 
     ``controls``: "node" (a control at every stage, shared at the nodes for Lobatto schemes)
     or "piecewise-constant" (one control per interval, held at all its stages).
-    ``phases``: ((intervals, duration guess), ...) splits the horizon into phases whose
-    durations are decision variables (summing to tf - t0), each meshed uniformly.
     ``mesh``: node fractions 0 = tau_0 < ... < tau_N = 1 of a non-uniform single-phase mesh
     (t_k = t0 + tau_k (tf - t0)); N is then len(mesh) - 1. ``free_t0``: the initial time is
     a decision variable (w entry "t0", after tf; guessed at the model's t0), as for a phase
     that starts where another ends (ocp.transcription.phases)."""
-    if phases is not None:
-        N = sum(n for n, _ in phases)
-    elif mesh is not None:
+    if mesh is not None:
         mesh = np.asarray(mesh, dtype=float)
         if mesh.ndim != 1 or mesh.size < 2 or mesh[0] != 0.0 or mesh[-1] != 1.0 or \
                 (np.diff(mesh) <= 0).any():
@@ -195,8 +176,7 @@ def transcribe(dae: DAE, sc: Scheme, N: int, controls: str = "node",
     tail = [("x", nx), ("u", nu if lob else 0)]
     nz = sum(r for _, r in block)
     ntail = sum(r for _, r in tail)
-    P = len(phases) if phases else 0
-    nw = N * nz + ntail + (1 if m.free_tf else 0) + (1 if free_t0 else 0) + P
+    nw = N * nz + ntail + (1 if m.free_tf else 0) + (1 if free_t0 else 0)
 
     w = ca.MX.sym("w", nw)
     Z = ca.reshape(w[: N * nz], nz, N)
@@ -224,12 +204,10 @@ def transcribe(dae: DAE, sc: Scheme, N: int, controls: str = "node",
     idx["tf"] = np.array([itf]) if m.free_tf else np.array([], dtype=int)
     it0 = itf + (1 if m.free_tf else 0)
     idx["t0"] = np.array([it0]) if free_t0 else np.array([], dtype=int)
-    idx["durations"] = np.arange(nw - P, nw)
     tf = w[itf] if m.free_tf else ca.MX(m.tf_value)
     t0 = w[it0] if free_t0 else ca.MX(m.t0)
-    E = phase_matrix([n for n, _ in phases]) if phases else (
-        mesh[:, None] if mesh is not None else np.linspace(0, 1, N + 1)[:, None])
-    d = w[nw - P:] if phases else tf - t0
+    E = (mesh if mesh is not None else np.linspace(0, 1, N + 1))[:, None]
+    d = tf - t0
     t_nodes_mx = (t0 + ca.mtimes(ca.DM(E), d)).T                   # 1 x (N + 1)
     Xint = Z[rows["X_int"], :]
     Uint = Z[rows["U_int"], :]
@@ -252,12 +230,11 @@ def transcribe(dae: DAE, sc: Scheme, N: int, controls: str = "node",
         g0.append(fns["inv"](x0))
     bc = fns["bc"](x0, x_nodes[:, N], tf)
     G = ca.vertcat(defect, path, inv)
-    span = ca.sum1(d) - (tf - t0) if phases else ca.MX(0, 1)   # durations fill [t0, tf]
-    g = ca.vertcat(*g0, ca.vec(G), bc, span)
+    g = ca.vertcat(*g0, ca.vec(G), bc)
     J = m.sense * (fns["phi"](x_nodes[:, N], tf) + ca.sum2(quad))
     # the same NLP in pieces, for derivatives assembled per interval (ocp.nlp.assembly)
     parts = {"w": w, "segments": [ca.vertcat(*g0), Intervals(interval, tuple(args)),
-                                  ca.vertcat(bc, span)],
+                                  bc],
              "terminal": fns["phi"](x_nodes[:, N], tf), "sense": m.sense}
 
     # constraint index map -------------------------------------------------------------------
@@ -272,8 +249,7 @@ def transcribe(dae: DAE, sc: Scheme, N: int, controls: str = "node",
         "inv": Gi[nd + npath:],
         "bc": n0 + N * nG + np.arange(fns["bc"].size1_out(0)),
     }
-    ng = n0 + N * nG + fns["bc"].size1_out(0) + (1 if phases else 0)
-    gidx["span"] = np.arange(ng - (1 if phases else 0), ng)
+    ng = n0 + N * nG + fns["bc"].size1_out(0)
 
     # bounds -----------------------------------------------------------------------------------
     inf = np.inf
@@ -288,7 +264,6 @@ def transcribe(dae: DAE, sc: Scheme, N: int, controls: str = "node",
     lbx[idx["x"][:, -1]], ubx[idx["x"][:, -1]] = m.xf_lb, m.xf_ub
     if m.free_tf:
         lbx[itf], ubx[itf] = m.tf_lb, m.tf_ub
-    lbx[idx["durations"]] = 0.0
     lbg, ubg = np.zeros(ng), np.zeros(ng)
     path_lb = np.concatenate([c.lb for c in m.path]) if m.path else np.zeros(0)
     path_ub = np.concatenate([c.ub for c in m.path]) if m.path else np.zeros(0)
@@ -307,10 +282,7 @@ def transcribe(dae: DAE, sc: Scheme, N: int, controls: str = "node",
     # initial guess ----------------------------------------------------------------------------
     w0 = np.zeros(nw)
     tfg = m.tf_guess
-    dg = np.array([g for _, g in phases]) if phases else np.array([tfg - m.t0])
-    if phases:
-        tfg = m.t0 + dg.sum()
-    t_nodes = m.t0 + E @ dg
+    t_nodes = m.t0 + E[:, 0] * (tfg - m.t0)
     t_int = t_nodes[:-1][None, :] + sc.c[sc.interior][:, None] * np.diff(t_nodes)[None, :]
     for i, gfn in enumerate(m.x_guess):
         w0[idx["x"][i]] = gfn(t_nodes, m.t0, tfg)
@@ -322,7 +294,6 @@ def transcribe(dae: DAE, sc: Scheme, N: int, controls: str = "node",
             w0[idx["U_int"][i]] = gfn(t_int, m.t0, tfg)
     if m.free_tf:
         w0[itf] = tfg
-    w0[idx["durations"]] = dg if phases else []
     w0[idx["t0"]] = m.t0 if free_t0 else []
     if nc:  # put the guessed configurations on the constraint manifold
         for key in ("x", "X_int"):
@@ -332,7 +303,7 @@ def transcribe(dae: DAE, sc: Scheme, N: int, controls: str = "node",
     w0 = np.clip(w0, lbx, ubx)
 
     layout = PhaseLayout(idx["x"], idx["u"], idx["X_int"], idx["U_int"], idx["slack"],
-                         idx["tf"], idx["t0"], idx["durations"], gidx, E, np.asarray(sc.c),
+                         idx["tf"], idx["t0"], gidx, E, np.asarray(sc.c),
                          tuple(sc.interior), controls, sc.starts_at_node, m.t0, m.tf_value)
     return NLP({"x": w, "f": J, "g": g}, lbx, ubx, lbg, ubg, w0, layout, sc, dae,
                {**fns, "interval": interval}, controls, parts)

@@ -32,10 +32,10 @@ class PhaseLayout:
     controls (nu, N + 1) for Lobatto node controls, else (nu, N): Radau's at nodes 1..N,
     piecewise-constant's one per interval; ``X_int`` (nx, interior stages, N), ``U_int``
     (nu, interior stages, N) interior stage values; ``slack`` (2c, N) projection slacks; ``tf``,
-    ``t0`` (0 or 1 entry: a free final / initial time), ``durations`` (sub-phase durations).
+    ``t0`` (0 or 1 entry: a free final / initial time).
     g rows: ``path0``, ``inv0`` (node 0), ``defect`` (nx, active stages, N), ``path``, ``inv``
-    (per interval), ``bc`` (boundary conditions), ``span`` (durations fill [t0, tf]).
-    Node times: t = t0 + E d, d = (tf - t0,) or the durations."""
+    (per interval), ``bc`` (boundary conditions). Node times: t = t0 + E (tf - t0), E the
+    column of the mesh's node fractions."""
     x: np.ndarray
     u: np.ndarray
     X_int: np.ndarray
@@ -43,7 +43,6 @@ class PhaseLayout:
     slack: np.ndarray
     tf: np.ndarray
     t0: np.ndarray
-    durations: np.ndarray
     g: dict                 # row name -> positions in g (names above)
     E: np.ndarray
     c: np.ndarray           # stage points of the scheme in [0, 1]
@@ -65,8 +64,7 @@ class PhaseLayout:
     @property
     def w_index(self) -> dict:
         return {"x": self.x, "u": self.u, "X_int": self.X_int, "U_int": self.U_int,
-                "slack": self.slack, "tf": self.tf, "t0": self.t0,
-                "durations": self.durations}
+                "slack": self.slack, "tf": self.tf, "t0": self.t0}
 
     def shifted(self, dw: int, dg: int) -> "PhaseLayout":
         """The same layout at offsets dw in w and dg in g (a phase of a joined NLP)."""
@@ -79,8 +77,7 @@ class PhaseLayout:
         """Node times and the final time at w."""
         tf = float(w[self.tf[0]]) if self.tf.size else float(self.tf_value)
         t0 = float(w[self.t0[0]]) if self.t0.size else self.t0_value
-        d = w[self.durations] if self.durations.size else [tf - t0]
-        return t0 + self.E @ np.asarray(d, dtype=float), tf
+        return t0 + self.E[:, 0] * (tf - t0), tf
 
     def stage_times(self, t: np.ndarray) -> np.ndarray:
         """(stages, N) times of every stage, from the node times t."""
